@@ -1,0 +1,178 @@
+//! Inference exactly as eqs 4–6: fuzzify the five inputs, fire each rule with the minimum of its
+//! five memberships, and take the weighted average of the rules' output singletons.
+
+use super::params::Params;
+use super::rules::RuleBase;
+use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS};
+use super::units::{Accelerations, Inputs, sanitize_paper};
+
+/// Every antecedent is one of 8 obstacle patterns (d_l, d_f, d_r) × 6 target/speed patterns
+/// (θ_d, r_s); a rule's firing strength is the minimum of the two pattern minima. Computing the
+/// 14 pattern minima once per inference instead of 5 memberships per rule is what makes
+/// inference cheap, and it gives bit-identical q_k (min is associative).
+#[derive(Clone, Copy, Debug)]
+struct CompiledRule {
+    obstacle_pattern: u8,
+    motion_pattern: u8,
+    /// v_k1, v_k2 in cm/s².
+    v: [f64; 2],
+}
+
+/// The neurofuzzy controller: a parameter set and a rule base, ready to infer.
+///
+/// Inference is total: any input, NaN and infinities included, gives finite accelerations within
+/// the range of the output centres (see [`sanitize_paper`] for how odd inputs are read). When no
+/// rule fires (Σ q_k = 0, possible with a partial rule base or user parameters), both
+/// accelerations are 0 (or the output centre nearest 0 if all centres have one sign): the
+/// controller has no opinion and the robot keeps its speed.
+#[derive(Clone, Debug)]
+pub struct Controller {
+    params: Params,
+    rules: RuleBase,
+    compiled: Vec<CompiledRule>,
+    /// Smallest and largest output centre: the range every output lies in.
+    bounds: (f64, f64),
+}
+
+impl Default for Controller {
+    /// `paper_tuned` parameters (eq 20) with all 48 rules of Table I.
+    fn default() -> Self {
+        Controller::new(Params::default(), RuleBase::default())
+    }
+}
+
+impl Controller {
+    pub fn new(params: Params, rules: RuleBase) -> Self {
+        let n = params.n();
+        let compiled = rules
+            .rules()
+            .iter()
+            .map(|r| {
+                let w = &r.when;
+                let obstacle = (w.d_l.offset() << 2) | (w.d_f.offset() << 1) | w.d_r.offset();
+                let motion = w.theta_d.offset() * 2 + w.r_s.offset();
+                CompiledRule {
+                    obstacle_pattern: obstacle as u8,
+                    motion_pattern: motion as u8,
+                    v: [n[0][r.then.a_l.index()], n[1][r.then.a_r.index()]],
+                }
+            })
+            .collect();
+        let bounds = params.output_bounds();
+        Controller { params, rules, compiled, bounds }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn rules(&self) -> &RuleBase {
+        &self.rules
+    }
+
+    /// The rule weights `(v_k1, v_k2)` (cm/s²) in rule-base order.
+    pub fn rule_outputs(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.compiled.iter().map(|c| c.v)
+    }
+
+    /// The weight vector `W_k = (w_1k, …, w_5k, v_k1, v_k2)` of every rule (eq 14, Table II): the
+    /// centres of its five antecedent terms and of its two consequents, in paper units.
+    pub fn weight_vectors(&self) -> Vec<[f64; 7]> {
+        let m = self.params.m();
+        self.rules
+            .rules()
+            .iter()
+            .zip(&self.compiled)
+            .map(|(r, c)| {
+                let t = r.term_indices();
+                [m[t[0]], m[t[1]], m[t[2]], m[t[3]], m[t[4]], c.v[0], c.v[1]]
+            })
+            .collect()
+    }
+
+    /// The 11 degrees of membership `p_ij` (eqs 1–3) of a paper-unit input, after sanitising.
+    #[inline]
+    pub fn fuzzify(&self, u: [f64; 5]) -> [f64; INPUT_TERMS] {
+        let u = sanitize_paper(u);
+        let (m, s) = (self.params.m(), self.params.sigma());
+        let mut p = [0.0; INPUT_TERMS];
+        for (j, t) in INPUT_TERM_TABLE.iter().enumerate() {
+            p[j] = t.shape.eval(u[t.input], m[j], s[j]);
+        }
+        p
+    }
+
+    /// Wheel accelerations for SI inputs.
+    #[inline]
+    pub fn infer(&self, inputs: &Inputs) -> Accelerations {
+        Accelerations::from_paper(self.infer_paper(inputs.to_paper()))
+    }
+
+    /// Wheel accelerations for SI inputs, writing each rule's firing strength `q_k` (in rule-base
+    /// order) into `strengths`, which must hold at least [`RuleBase::len`] values.
+    #[inline]
+    pub fn infer_explained(&self, inputs: &Inputs, strengths: &mut [f64]) -> Accelerations {
+        Accelerations::from_paper(self.infer_paper_explained(inputs.to_paper(), strengths))
+    }
+
+    /// Eqs 4–6 in the paper's units: `u = (d_l, d_f, d_r, θ_d, r_s)` in cm, degrees
+    /// (negative = left), cm/s; returns `(a_l, a_r)` in cm/s².
+    #[inline]
+    pub fn infer_paper(&self, u: [f64; 5]) -> [f64; 2] {
+        self.infer_inner(u, |_, _| {})
+    }
+
+    /// As [`Controller::infer_paper`], also writing the firing strengths.
+    ///
+    /// # Panics
+    /// If `strengths` is shorter than the rule base.
+    #[inline]
+    pub fn infer_paper_explained(&self, u: [f64; 5], strengths: &mut [f64]) -> [f64; 2] {
+        assert!(strengths.len() >= self.compiled.len(), "strength buffer shorter than the rule base");
+        self.infer_inner(u, |k, q| strengths[k] = q)
+    }
+
+    /// Many inferences at once (SI). `out` must be as long as `inputs`.
+    pub fn infer_batch(&self, inputs: &[Inputs], out: &mut [Accelerations]) {
+        assert_eq!(inputs.len(), out.len(), "one output slot per input");
+        for (i, o) in inputs.iter().zip(out.iter_mut()) {
+            *o = self.infer(i);
+        }
+    }
+
+    #[inline(always)]
+    fn infer_inner(&self, u: [f64; 5], mut record: impl FnMut(usize, f64)) -> [f64; 2] {
+        let p = self.fuzzify(u);
+        // Obstacle patterns: bit 2 = d_l NEAR, bit 1 = d_f NEAR, bit 0 = d_r NEAR.
+        let mut obstacle = [0.0f64; 8];
+        for (bits, o) in obstacle.iter_mut().enumerate() {
+            let l = p[(bits >> 2) & 1];
+            let f = p[2 + ((bits >> 1) & 1)];
+            let r = p[4 + (bits & 1)];
+            *o = l.min(f).min(r);
+        }
+        // Motion patterns: θ_d term × 2 + r_s term.
+        let mut motion = [0.0f64; 6];
+        for (idx, mo) in motion.iter_mut().enumerate() {
+            *mo = p[6 + idx / 2].min(p[9 + idx % 2]);
+        }
+        let (mut sum_q, mut sum_l, mut sum_r) = (0.0, 0.0, 0.0);
+        for (k, c) in self.compiled.iter().enumerate() {
+            let q = obstacle[c.obstacle_pattern as usize].min(motion[c.motion_pattern as usize]);
+            record(k, q);
+            sum_q += q;
+            sum_l += q * c.v[0];
+            sum_r += q * c.v[1];
+        }
+        let (lo, hi) = self.bounds;
+        if sum_q > 0.0 {
+            // Clamp against rounding: a weighted average lies within its values' range.
+            [(sum_l / sum_q).clamp(lo, hi), (sum_r / sum_q).clamp(lo, hi)]
+        } else {
+            // No rule fired: no opinion, keep the speed (0 pulled into the output range for
+            // user parameters whose centres do not straddle 0).
+            let zero = 0.0f64.clamp(lo, hi);
+            [zero, zero]
+        }
+    }
+}

@@ -1,0 +1,320 @@
+//! The controller's parameters: 11 input centres `m_ij`, 11 widths `σ_ij` and 10 output centres
+//! `n_ls`, in the paper's units (cm, degrees with negative = left, cm/s, cm/s²), so that eq 15 and
+//! eq 20 read here exactly as printed.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::terms::{INPUT_TERMS, OUTPUT_TERMS};
+use crate::ron_file::{self, FileError, Finite, Positive};
+
+/// Why a parameter set is unusable.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamsError {
+    #[error("width σ[{index}] must be a finite number greater than 0, found {value}")]
+    BadWidth { index: usize, value: f64 },
+    #[error("{what}[{index}] must be a finite number, found {value}")]
+    NotFinite { what: &'static str, index: usize, value: f64 },
+}
+
+/// Number of tunable parameters (eq 7): 11 input centres and 10 output centres.
+pub const TUNABLE: usize = INPUT_TERMS + 2 * OUTPUT_TERMS;
+
+/// A validated parameter set. Build one with [`Params::new`], a preset, or [`Params::load`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ParamsFile", into = "ParamsFile")]
+pub struct Params {
+    m: [f64; INPUT_TERMS],
+    sigma: [f64; INPUT_TERMS],
+    n: [[f64; OUTPUT_TERMS]; 2],
+}
+
+impl Default for Params {
+    /// The library's default is the paper's tuned set, eq 20.
+    fn default() -> Self {
+        Params::paper_tuned()
+    }
+}
+
+const PAPER_SIGMA: [f64; INPUT_TERMS] =
+    [160.0, 160.0, 160.0, 160.0, 160.0, 160.0, 90.0, 90.0, 90.0, 16.0, 16.0];
+
+impl Params {
+    /// Validates and builds a parameter set. `m` and `sigma` are in the order of eq 7
+    /// (`m_11, m_12, m_21, …, m_52`); `n[0]` are the left wheel's `n_11..n_15` (PB, PS, Z, NS, NB),
+    /// `n[1]` the right wheel's.
+    pub fn new(
+        m: [f64; INPUT_TERMS],
+        sigma: [f64; INPUT_TERMS],
+        n: [[f64; OUTPUT_TERMS]; 2],
+    ) -> Result<Self, ParamsError> {
+        for (index, &value) in m.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(ParamsError::NotFinite { what: "m", index, value });
+            }
+        }
+        for (index, &value) in sigma.iter().enumerate() {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ParamsError::BadWidth { index, value });
+            }
+        }
+        for (index, &value) in n.iter().flatten().enumerate() {
+            if !value.is_finite() {
+                return Err(ParamsError::NotFinite { what: "n", index, value });
+            }
+        }
+        Ok(Params { m, sigma, n })
+    }
+
+    /// The experience-based initial parameters, eq 15.
+    pub fn paper_initial() -> Self {
+        let n = [10.0, 5.0, 0.0, -5.0, -10.0];
+        Params {
+            m: [100.0, 20.0, 100.0, 20.0, 100.0, 20.0, -45.0, 0.0, 45.0, 2.0, 10.0],
+            sigma: PAPER_SIGMA,
+            n: [n, n],
+        }
+    }
+
+    /// The parameters after the paper's LMS training, eq 20 (the library default).
+    pub fn paper_tuned() -> Self {
+        Params {
+            m: [94.0, 18.0, 105.0, 22.0, 95.0, 19.0, -48.0, 0.0, 47.0, 1.2, 9.4],
+            sigma: PAPER_SIGMA,
+            n: [[9.5, 5.4, 0.0, -5.5, -9.3], [9.4, 5.6, 0.0, -5.3, -9.4]],
+        }
+    }
+
+    /// Input centres `m_ij` in eq 7's order (paper units).
+    pub fn m(&self) -> &[f64; INPUT_TERMS] {
+        &self.m
+    }
+    /// Input widths `σ_ij` in eq 7's order (paper units).
+    pub fn sigma(&self) -> &[f64; INPUT_TERMS] {
+        &self.sigma
+    }
+    /// Output centres: `n()[l][s]`, `l` = 0 left / 1 right wheel, `s` = PB, PS, Z, NS, NB.
+    pub fn n(&self) -> &[[f64; OUTPUT_TERMS]; 2] {
+        &self.n
+    }
+
+    /// The 21 tunable centres of eq 7 as one vector `Z`.
+    pub fn tunable(&self) -> [f64; TUNABLE] {
+        let mut z = [0.0; TUNABLE];
+        z[..INPUT_TERMS].copy_from_slice(&self.m);
+        z[INPUT_TERMS..INPUT_TERMS + OUTPUT_TERMS].copy_from_slice(&self.n[0]);
+        z[INPUT_TERMS + OUTPUT_TERMS..].copy_from_slice(&self.n[1]);
+        z
+    }
+
+    /// The same widths with new centres `Z` (eq 7's order).
+    pub fn with_tunable(&self, z: &[f64; TUNABLE]) -> Result<Self, ParamsError> {
+        let mut m = [0.0; INPUT_TERMS];
+        m.copy_from_slice(&z[..INPUT_TERMS]);
+        let mut n = [[0.0; OUTPUT_TERMS]; 2];
+        n[0].copy_from_slice(&z[INPUT_TERMS..INPUT_TERMS + OUTPUT_TERMS]);
+        n[1].copy_from_slice(&z[INPUT_TERMS + OUTPUT_TERMS..]);
+        Params::new(m, self.sigma, n)
+    }
+
+    /// Smallest and largest output centre over both wheels: every output lies in this range.
+    pub fn output_bounds(&self) -> (f64, f64) {
+        let all = self.n.iter().flatten();
+        let lo = all.clone().copied().fold(f64::INFINITY, f64::min);
+        let hi = all.copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    }
+
+    /// Loads a parameter file (the RON form written by [`Params::save`]).
+    pub fn load(path: &Path) -> Result<Self, FileError> {
+        ron_file::load(path)
+    }
+
+    /// Parses parameters from RON text; `path` labels errors.
+    pub fn from_ron(text: &str, path: &Path) -> Result<Self, FileError> {
+        ron_file::from_str(text, path)
+    }
+
+    /// Writes the parameters as RON.
+    pub fn save(&self, path: &Path) -> Result<(), FileError> {
+        ron_file::save(self, path)
+    }
+
+    pub fn to_ron(&self) -> String {
+        ron_file::to_string(self)
+    }
+}
+
+// The file form: named fields per input, so a file reads like the paper's Fig 3.
+#[derive(Serialize, Deserialize)]
+#[serde(rename = "Params", deny_unknown_fields)]
+struct ParamsFile {
+    /// Centres m_ij (cm, degrees with negative = left, cm/s).
+    centers: InputTable<Finite>,
+    /// Widths σ_ij, same units.
+    widths: InputTable<Positive>,
+    /// Output centres n_1s of the left wheel's acceleration (cm/s²).
+    a_l: OutputTable,
+    /// Output centres n_2s of the right wheel's acceleration (cm/s²).
+    a_r: OutputTable,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InputTable<T> {
+    d_l: DistanceTerms<T>,
+    d_f: DistanceTerms<T>,
+    d_r: DistanceTerms<T>,
+    theta_d: DirectionTerms<T>,
+    r_s: SpeedTerms<T>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DistanceTerms<T> {
+    far: T,
+    near: T,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DirectionTerms<T> {
+    left: T,
+    center: T,
+    right: T,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpeedTerms<T> {
+    slow: T,
+    fast: T,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OutputTable {
+    pb: Finite,
+    ps: Finite,
+    z: Finite,
+    ns: Finite,
+    nb: Finite,
+}
+
+impl<T: Copy> InputTable<T> {
+    fn to_array(&self, f: impl Fn(T) -> f64) -> [f64; INPUT_TERMS] {
+        let t = self;
+        [
+            t.d_l.far,
+            t.d_l.near,
+            t.d_f.far,
+            t.d_f.near,
+            t.d_r.far,
+            t.d_r.near,
+            t.theta_d.left,
+            t.theta_d.center,
+            t.theta_d.right,
+            t.r_s.slow,
+            t.r_s.fast,
+        ]
+        .map(f)
+    }
+
+    fn from_array(a: &[f64; INPUT_TERMS], f: impl Fn(f64) -> T) -> Self {
+        InputTable {
+            d_l: DistanceTerms { far: f(a[0]), near: f(a[1]) },
+            d_f: DistanceTerms { far: f(a[2]), near: f(a[3]) },
+            d_r: DistanceTerms { far: f(a[4]), near: f(a[5]) },
+            theta_d: DirectionTerms { left: f(a[6]), center: f(a[7]), right: f(a[8]) },
+            r_s: SpeedTerms { slow: f(a[9]), fast: f(a[10]) },
+        }
+    }
+}
+
+impl OutputTable {
+    fn to_array(&self) -> [f64; OUTPUT_TERMS] {
+        [self.pb.0, self.ps.0, self.z.0, self.ns.0, self.nb.0]
+    }
+    fn from_array(a: &[f64; OUTPUT_TERMS]) -> Self {
+        OutputTable {
+            pb: Finite(a[0]),
+            ps: Finite(a[1]),
+            z: Finite(a[2]),
+            ns: Finite(a[3]),
+            nb: Finite(a[4]),
+        }
+    }
+}
+
+impl TryFrom<ParamsFile> for Params {
+    type Error = ParamsError;
+    fn try_from(f: ParamsFile) -> Result<Self, ParamsError> {
+        Params::new(
+            f.centers.to_array(|v| v.0),
+            f.widths.to_array(|v| v.0),
+            [f.a_l.to_array(), f.a_r.to_array()],
+        )
+    }
+}
+
+impl From<Params> for ParamsFile {
+    fn from(p: Params) -> Self {
+        ParamsFile {
+            centers: InputTable::from_array(&p.m, Finite),
+            widths: InputTable::from_array(&p.sigma, Positive),
+            a_l: OutputTable::from_array(&p.n[0]),
+            a_r: OutputTable::from_array(&p.n[1]),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ron_round_trip_keeps_every_number() {
+        for p in [Params::paper_initial(), Params::paper_tuned()] {
+            let text = p.to_ron();
+            let back = Params::from_ron(&text, Path::new("mem.ron")).unwrap();
+            assert_eq!(back, p);
+        }
+    }
+
+    #[test]
+    fn zero_width_is_rejected_with_its_line() {
+        let text = Params::paper_tuned().to_ron().replacen("160.0", "0.0", 7);
+        let err = Params::from_ron(&text, Path::new("bad.ron")).unwrap_err();
+        assert!(err.message.contains("greater than 0"), "{err}");
+        let line = text.lines().position(|l| l.contains("0.0") && l.contains("far")).unwrap();
+        assert!(err.line > 0 && err.line >= line, "{err}");
+        assert!(err.to_string().starts_with("bad.ron:"), "{err}");
+    }
+
+    #[test]
+    fn invalid_values_are_rejected() {
+        let p = Params::paper_tuned();
+        let mut sigma = *p.sigma();
+        sigma[3] = -1.0;
+        assert_eq!(Params::new(*p.m(), sigma, *p.n()), Err(ParamsError::BadWidth { index: 3, value: -1.0 }));
+        let mut m = *p.m();
+        m[7] = f64::NAN;
+        assert!(matches!(
+            Params::new(m, *p.sigma(), *p.n()),
+            Err(ParamsError::NotFinite { what: "m", index: 7, .. })
+        ));
+        let mut z = p.tunable();
+        z[20] = f64::INFINITY;
+        assert!(p.with_tunable(&z).is_err());
+    }
+
+    #[test]
+    fn tunable_vector_follows_eq_7() {
+        let z = Params::paper_tuned().tunable();
+        assert_eq!(&z[..11], &[94.0, 18.0, 105.0, 22.0, 95.0, 19.0, -48.0, 0.0, 47.0, 1.2, 9.4]);
+        assert_eq!(&z[11..16], &[9.5, 5.4, 0.0, -5.5, -9.3]);
+        assert_eq!(&z[16..], &[9.4, 5.6, 0.0, -5.3, -9.4]);
+        assert_eq!(Params::paper_tuned().with_tunable(&z).unwrap(), Params::paper_tuned());
+    }
+}

@@ -1,0 +1,24 @@
+//! # neurofuzzy-nav
+//!
+//! The neurofuzzy mobile-robot navigation controller of Zhu & Yang ("Neurofuzzy-Based Approach
+//! to Mobile Robot Navigation in Unknown Environments"), with the pieces around it.
+//!
+//! - [`fuzzy`]: the pure controller core (membership functions, Table I, eq 15/20 parameters,
+//!   inference, FLL export). No physics; usable on a real robot.
+//! - [`world`]: worlds as RON files (obstacles, movers, targets), validated with located errors.
+//! - [`sim`]: the simulator on Rapier 2D: the robot on two wheel joints, sonar cone queries,
+//!   plugins, episode metrics.
+//! - [`robot`]: the paper's robot geometry and our physical parameters.
+//! - [`ron_file`]: RON files with errors that name the file, line and column.
+//!
+//! Conventions: SI units (m, s, rad) at every API; angles counter-clockwise positive; robot frame
+//! x forward, y left (ROS REP-103). The paper's units (cm, degrees with negative = left) exist only
+//! inside the controller's input/output layer ([`fuzzy::units`]) and in parameter files, where the
+//! paper's numbers read as printed.
+
+pub mod fuzzy;
+pub mod nav;
+pub mod robot;
+pub mod ron_file;
+pub mod sim;
+pub mod world;
