@@ -1,0 +1,112 @@
+//! Episode outcome and metrics, computed from the simulated world (not from what the controller
+//! believes).
+
+use serde::Serialize;
+
+use crate::world::Point;
+
+/// What the robot touched.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum ContactWith {
+    /// A static obstacle, by its index in the world file.
+    Obstacle(usize),
+    /// A moving obstacle, by its index in the world file.
+    Mover(usize),
+}
+
+/// One distinct contact (a Rapier `CollisionEvent::Started` between the robot and an obstacle).
+/// Rapier reports a contact once the shapes are within its prediction distance (about 2 mm).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Contact {
+    pub time_s: f64,
+    pub with: ContactWith,
+    pub robot_position: (f64, f64),
+}
+
+/// The result of an episode.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Outcome {
+    pub world: String,
+    /// The robot's centre came within `reach_radius` of the target.
+    pub reached: bool,
+    /// Simulated time when the episode ended, s.
+    pub time_s: f64,
+    /// Distance driven by the robot's centre, m.
+    pub path_length_m: f64,
+    /// Number of distinct contacts with obstacles.
+    pub collisions: usize,
+    /// Every contact, with the time of the first.
+    pub contacts: Vec<Contact>,
+    /// Smallest distance between the robot's disc and any obstacle over the episode, m.
+    pub min_clearance_m: f64,
+    /// Distance from the robot's centre to the target at the end, m.
+    pub final_distance_m: f64,
+    /// The robot was trapped: it ended without reaching the target and its best distance to
+    /// the target had not improved by `progress_epsilon` during the last `dead_cycle_window`
+    /// seconds (whether it circled or stalled).
+    pub dead_cycle: bool,
+    /// Longest stretch without improving the best distance to the target, s.
+    pub longest_no_progress_s: f64,
+}
+
+/// Accumulates the metrics step by step.
+#[derive(Clone, Debug)]
+pub(crate) struct MetricsRecorder {
+    pub path_length: f64,
+    pub min_clearance: f64,
+    pub best_distance: f64,
+    pub last_progress_time: f64,
+    pub longest_no_progress: f64,
+    pub contacts: Vec<Contact>,
+    last_position: Point,
+}
+
+/// Improvement of the best distance to the target that counts as progress, m.
+pub const PROGRESS_EPSILON: f64 = 0.05;
+
+impl MetricsRecorder {
+    pub fn new(start: Point, distance: f64, clearance: f64) -> Self {
+        MetricsRecorder {
+            path_length: 0.0,
+            min_clearance: clearance,
+            best_distance: distance,
+            last_progress_time: 0.0,
+            longest_no_progress: 0.0,
+            contacts: Vec::new(),
+            last_position: start,
+        }
+    }
+
+    pub fn update(&mut self, time: f64, position: Point, target_distance: f64, clearance: f64) {
+        self.path_length += self.last_position.distance(position);
+        self.last_position = position;
+        self.min_clearance = self.min_clearance.min(clearance);
+        if target_distance < self.best_distance - PROGRESS_EPSILON {
+            self.best_distance = target_distance;
+            self.last_progress_time = time;
+        }
+        self.longest_no_progress = self.longest_no_progress.max(time - self.last_progress_time);
+    }
+
+    pub fn outcome(
+        &self,
+        world: &str,
+        reached: bool,
+        time: f64,
+        final_distance: f64,
+        window: f64,
+    ) -> Outcome {
+        Outcome {
+            world: world.to_string(),
+            reached,
+            time_s: time,
+            path_length_m: self.path_length,
+            collisions: self.contacts.len(),
+            contacts: self.contacts.clone(),
+            min_clearance_m: self.min_clearance,
+            final_distance_m: final_distance,
+            dead_cycle: !reached && time - self.last_progress_time >= window,
+            longest_no_progress_s: self.longest_no_progress,
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! The plugin interface: code that runs every control period (read sensors, command the wheels)
+//! and every physics step (observe). Control, logging and recording are all plugins.
+
+use super::Simulation;
+use super::metrics::Outcome;
+
+/// Target wheel speeds, m/s (positive = forward). The drive clamps them to ±0.15 m/s.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct WheelCommand {
+    pub left: f64,
+    pub right: f64,
+}
+
+/// Named values a controller publishes for loggers each control period (scalars and arrays),
+/// so loggers need not know the controller's types.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Telemetry {
+    scalars: Vec<(&'static str, f64)>,
+    arrays: Vec<(&'static str, Vec<f64>)>,
+}
+
+impl Telemetry {
+    pub fn clear(&mut self) {
+        self.scalars.clear();
+        self.arrays.iter_mut().for_each(|(_, v)| v.clear());
+    }
+    /// Publishes (or replaces) a scalar.
+    pub fn set(&mut self, name: &'static str, value: f64) {
+        match self.scalars.iter_mut().find(|(n, _)| *n == name) {
+            Some(slot) => slot.1 = value,
+            None => self.scalars.push((name, value)),
+        }
+    }
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.scalars.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+    }
+    /// Publishes (or replaces) an array, reusing its buffer.
+    pub fn set_array(&mut self, name: &'static str, values: &[f64]) {
+        match self.arrays.iter_mut().find(|(n, _)| *n == name) {
+            Some(slot) => {
+                slot.1.clear();
+                slot.1.extend_from_slice(values);
+            }
+            None => self.arrays.push((name, values.to_vec())),
+        }
+    }
+    pub fn array(&self, name: &str) -> Option<&[f64]> {
+        self.arrays.iter().find(|(n, _)| *n == name).map(|(_, v)| v.as_slice()).filter(|v| !v.is_empty())
+    }
+    pub fn scalars(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        self.scalars.iter().copied()
+    }
+}
+
+/// What a plugin sees and may change in a control period.
+pub struct ControlContext<'a> {
+    /// The simulation, read-only: time, this period's sensors, ground truth, the world.
+    pub sim: &'a Simulation,
+    /// The wheel command to apply until the next period; starts as the previous one. Plugins run
+    /// in the order given, so a later plugin sees (and may override) an earlier one's command.
+    pub command: &'a mut WheelCommand,
+    /// Values for loggers; cleared at the start of each period.
+    pub telemetry: &'a mut Telemetry,
+    /// Set to end the episode after this period (e.g. a controller that considers itself done).
+    pub stop: &'a mut bool,
+}
+
+/// Code attached to a simulation. Every method has an empty default.
+pub trait Plugin {
+    /// Once, before the first step.
+    fn on_start(&mut self, _sim: &Simulation) {}
+    /// Every control period, before the physics steps of that period.
+    fn on_control(&mut self, _ctx: &mut ControlContext<'_>) {}
+    /// After every physics step.
+    fn on_step(&mut self, _sim: &Simulation) {}
+    /// Once, when the episode ends.
+    fn on_finish(&mut self, _sim: &Simulation, _outcome: &Outcome) {}
+}
+
+/// A plugin that commands constant wheel speeds (for tests and calibration).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ConstantSpeeds(pub WheelCommand);
+
+impl Plugin for ConstantSpeeds {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        *ctx.command = self.0;
+    }
+}
+
+/// A plugin that plays a script of wheel commands, each from its start time (s) on.
+#[derive(Clone, Debug, Default)]
+pub struct Scripted(pub Vec<(f64, WheelCommand)>);
+
+impl Plugin for Scripted {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        let t = ctx.sim.time();
+        if let Some((_, c)) = self.0.iter().rev().find(|(start, _)| *start <= t + 1e-9) {
+            *ctx.command = *c;
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! Nine ultrasonic sonars as exact cone queries on Rapier's scene-query structures.
+//!
+//! A sonar reports the distance to the nearest obstacle point anywhere inside its cone (an echo),
+//! not only along its axis. For each convex candidate from the broad phase: if the point of the
+//! shape nearest the sensor lies inside the cone, that is the answer; otherwise the nearest
+//! in-cone point lies on one of the cone's two edges (the distance is convex and the cone is
+//! convex), found by casting the two edge rays. Exact for the convex parts every obstacle is made
+//! of.
+
+use rapier2d::parry::bounding_volume::Aabb;
+use rapier2d::parry::query::Ray;
+use rapier2d::prelude::{Collider, Real, Vector};
+
+pub use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
+
+/// The geometry of one sensor in the world frame.
+#[derive(Clone, Copy, Debug)]
+pub struct SonarRay {
+    pub origin: Vector,
+    /// Direction of the cone's axis, world frame, rad.
+    pub angle: Real,
+}
+
+/// The sensors' poses for a robot at `position` with `heading` (rad).
+pub fn sonar_rays(position: Vector, heading: Real) -> [SonarRay; 9] {
+    ANGLES_DEG.map(|a| {
+        let angle = heading + (a as Real).to_radians();
+        SonarRay { origin: position + Vector::new(angle.cos(), angle.sin()) * RING_RADIUS as Real, angle }
+    })
+}
+
+fn dir(angle: Real) -> Vector {
+    Vector::new(angle.cos(), angle.sin())
+}
+
+fn half_cone() -> Real {
+    (CONE_DEG as Real / 2.0).to_radians()
+}
+
+/// Bounding box of a sensor's cone out to the maximum range: the broad-phase query of a sweep.
+pub fn sector_aabb(s: &SonarRay) -> Aabb {
+    let (half, range) = (half_cone(), MAX_RANGE as Real);
+    let mut lo = s.origin;
+    let mut hi = s.origin;
+    let mut add = |p: Vector| {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    };
+    add(s.origin + dir(s.angle - half) * range);
+    add(s.origin + dir(s.angle + half) * range);
+    // The arc bulges past its end points where it crosses a coordinate axis direction.
+    for k in -4..=4 {
+        let a = k as Real * std::f32::consts::FRAC_PI_2;
+        let d = (a - s.angle + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
+        if d.abs() <= half {
+            add(s.origin + dir(a) * range);
+        }
+    }
+    Aabb::new(lo, hi)
+}
+
+/// The reading of one sonar, accumulated over candidate colliders: the nearest obstacle point
+/// in its cone, clamped to [`MIN_RANGE`, `MAX_RANGE`]; `MAX_RANGE` when nothing is in range.
+#[derive(Clone, Copy, Debug)]
+pub struct Reading {
+    best: Real,
+}
+
+impl Default for Reading {
+    fn default() -> Self {
+        Reading { best: MAX_RANGE as Real }
+    }
+}
+
+impl Reading {
+    /// Takes one (convex) candidate collider into account.
+    pub fn add(&mut self, s: &SonarRay, co: &Collider) {
+        if self.best <= 0.0 {
+            return;
+        }
+        let half = half_cone();
+        let (shape, pose) = (co.shape(), co.position());
+        let proj = shape.project_point(pose, s.origin, true);
+        if proj.is_inside {
+            self.best = 0.0;
+            return;
+        }
+        let d = proj.point - s.origin;
+        let len = d.length();
+        if len >= self.best {
+            return; // nothing of this shape is nearer than its nearest point
+        }
+        if d.dot(dir(s.angle)) >= half.cos() * len {
+            self.best = len;
+        } else {
+            for edge in [s.angle - half, s.angle + half] {
+                if let Some(toi) = shape.cast_ray(pose, &Ray::new(s.origin, dir(edge)), self.best, true) {
+                    self.best = self.best.min(toi);
+                }
+            }
+        }
+    }
+
+    /// The distance the sonar reports, m.
+    pub fn distance(&self) -> f64 {
+        // Compare in f32 so that "no echo" reads exactly MAX_RANGE, not its f32 rounding.
+        if self.best >= MAX_RANGE as Real {
+            MAX_RANGE
+        } else {
+            (self.best as f64).clamp(MIN_RANGE, MAX_RANGE)
+        }
+    }
+}

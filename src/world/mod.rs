@@ -1,0 +1,205 @@
+//! Worlds as data: the RON world file format, its validation, and the motions of targets and
+//! moving obstacles. SI units throughout (m, s, m/s); angles in degrees in fields named `…_deg`,
+//! counter-clockwise; points are `(x, y)` in the world frame.
+//!
+//! ```ron
+//! World(
+//!     name: "u_trap",
+//!     robot: (position: (3.0, 10.0), heading_deg: 0.0),
+//!     target: Fixed((17.0, 10.0)),
+//!     obstacles: [
+//!         Circle(center: (6.0, 4.0), radius: 0.5),
+//!         Rect(center: (10.0, 10.0), size: (0.3, 6.0), angle_deg: 0.0),
+//!         Polygon(points: [(1.0, 1.0), (2.0, 1.0), (1.5, 2.0)]),
+//!         Polyline(points: [(8.0, 7.0), (12.0, 7.0), (12.0, 13.0)], thickness: 0.2),
+//!     ],
+//!     movers: [
+//!         (shape: Circle(center: (0.0, 0.0), radius: 0.3),
+//!          motion: Path(points: [(5.0, 2.0), (5.0, 8.0)], speed: 0.1, repeat: PingPong)),
+//!     ],
+//!     time_limit: 900.0,
+//!     reach_radius: 0.2,
+//! )
+//! ```
+
+mod checked;
+pub mod geometry;
+mod locate;
+pub mod motion;
+mod validate;
+
+use std::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+pub use motion::{Motion, Repeat};
+pub use validate::WorldError;
+
+use crate::ron_file::{self, FileError};
+use checked::{at_least_three, at_least_two, finite, positive, positive_pair};
+
+/// A point or vector in the world frame, m. Written `(x, y)` in files; NaN and infinities are
+/// rejected where they are parsed.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+}
+
+impl Point {
+    pub const fn new(x: f64, y: f64) -> Self {
+        Point { x, y }
+    }
+    pub fn distance(self, o: Point) -> f64 {
+        (self.x - o.x).hypot(self.y - o.y)
+    }
+    pub fn norm(self) -> f64 {
+        self.x.hypot(self.y)
+    }
+    pub fn lerp(self, o: Point, t: f64) -> Point {
+        Point::new(self.x + (o.x - self.x) * t, self.y + (o.y - self.y) * t)
+    }
+}
+
+impl fmt::Display for Point {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "({}, {})", self.x, self.y)
+    }
+}
+
+impl Serialize for Point {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        (self.x, self.y).serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Point {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (x, y) = <(f64, f64)>::deserialize(d)?;
+        if x.is_finite() && y.is_finite() {
+            Ok(Point { x, y })
+        } else {
+            Err(serde::de::Error::custom(format!("expected a point of finite numbers, found ({x}, {y})")))
+        }
+    }
+}
+
+/// A static obstacle, or a mover's shape in the mover's own frame.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Obstacle {
+    Circle {
+        center: Point,
+        #[serde(deserialize_with = "positive")]
+        radius: f64,
+    },
+    /// A rectangle of `size` (width along its x, height along its y) rotated by `angle_deg`.
+    Rect {
+        center: Point,
+        #[serde(deserialize_with = "positive_pair")]
+        size: (f64, f64),
+        #[serde(default, deserialize_with = "finite")]
+        angle_deg: f64,
+    },
+    /// A simple polygon (convex or not; non-convex ones are decomposed into convex parts).
+    Polygon {
+        #[serde(deserialize_with = "at_least_three")]
+        points: Vec<Point>,
+    },
+    /// A wall along the points, `thickness` wide, with rounded joints and ends.
+    Polyline {
+        #[serde(deserialize_with = "at_least_two")]
+        points: Vec<Point>,
+        #[serde(deserialize_with = "positive")]
+        thickness: f64,
+    },
+}
+
+impl Obstacle {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Obstacle::Circle { .. } => "Circle",
+            Obstacle::Rect { .. } => "Rect",
+            Obstacle::Polygon { .. } => "Polygon",
+            Obstacle::Polyline { .. } => "Polyline",
+        }
+    }
+}
+
+/// A moving obstacle: a shape (in its own frame) carried along a motion, without rotating.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mover {
+    pub shape: Obstacle,
+    pub motion: Motion,
+}
+
+/// Where the robot starts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotStart {
+    pub position: Point,
+    /// Heading, degrees counter-clockwise from +x.
+    #[serde(default, deserialize_with = "finite")]
+    pub heading_deg: f64,
+}
+
+/// A world: the robot's start, the target, obstacles, movers and the episode's limits.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct World {
+    pub name: String,
+    pub robot: RobotStart,
+    pub target: Motion,
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    #[serde(default)]
+    pub movers: Vec<Mover>,
+    /// Episode length limit, s.
+    #[serde(default = "default_time_limit", deserialize_with = "positive")]
+    pub time_limit: f64,
+    /// The target counts as reached when the robot's centre is this close to it, m.
+    #[serde(default = "default_reach_radius", deserialize_with = "positive")]
+    pub reach_radius: f64,
+    /// A demonstration path for supervised learning (Fig 10), if the world has one.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub expert_path: Vec<Point>,
+}
+
+fn default_time_limit() -> f64 {
+    900.0
+}
+
+fn default_reach_radius() -> f64 {
+    0.2
+}
+
+impl World {
+    /// Loads and validates a world file. Every error names the file, line and column.
+    pub fn load(path: &Path) -> Result<World, FileError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| FileError::new(path, 0, 0, format!("cannot read file: {e}")))?;
+        World::from_ron(&text, path)
+    }
+
+    /// Parses and validates world RON text; `path` labels errors.
+    pub fn from_ron(text: &str, path: &Path) -> Result<World, FileError> {
+        let world: World = ron_file::from_str(text, path)?;
+        world.validate().map_err(|e| {
+            let (line, column) = e.locate(text);
+            FileError::new(path, line, column, e.to_string())
+        })?;
+        Ok(world)
+    }
+
+    pub fn to_ron(&self) -> String {
+        ron_file::to_string(self)
+    }
+
+    /// Checks what the parser cannot: shapes that make sense, a robot and a target that are not
+    /// inside obstacles, movers that do not start on the robot.
+    pub fn validate(&self) -> Result<(), WorldError> {
+        validate::validate(self)
+    }
+}

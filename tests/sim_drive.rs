@@ -1,0 +1,134 @@
+//! The robot on its wheel joints, measured on the simulated body.
+
+use neurofuzzy_nav::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
+use neurofuzzy_nav::sim::{ConstantSpeeds, Plugin, SimConfig, Simulation, WheelCommand};
+use neurofuzzy_nav::world::World;
+
+fn open_world(extra: &str) -> World {
+    let text = format!(
+        "World(name: \"open\", robot: (position: (0.0, 0.0), heading_deg: 0.0), target: Fixed((100.0, 100.0)), obstacles: [{extra}], time_limit: 60.0)"
+    );
+    World::from_ron(&text, "open.ron".as_ref()).unwrap()
+}
+
+fn drive(world: &World, left: f64, right: f64, seconds: f64) -> (Simulation, Vec<(f64, f64, f64)>) {
+    let mut sim =
+        Simulation::new(world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
+    let mut plugin = ConstantSpeeds(WheelCommand { left, right });
+    let mut samples = Vec::new();
+    while sim.step(&mut [&mut plugin as &mut dyn Plugin]) {
+        let o = sim.odometry();
+        samples.push((sim.time(), o.left, o.right));
+    }
+    (sim, samples)
+}
+
+#[test]
+fn full_speed_converges_to_the_bound_and_never_exceeds_it() {
+    let (sim, samples) = drive(&open_world(""), 0.15, 0.15, 10.0);
+    let max = samples.iter().map(|s| s.1.max(s.2)).fold(0.0, f64::max);
+    assert!(max <= MAX_WHEEL_SPEED * 1.005, "peak wheel speed {max}");
+    let after_1s: Vec<_> = samples.iter().filter(|s| s.0 > 1.0).collect();
+    for s in &after_1s {
+        assert!((s.1 - 0.15).abs() < 0.15 * 0.005 && (s.2 - 0.15).abs() < 0.15 * 0.005, "{s:?}");
+    }
+    // Travelled ≈ 0.15 m/s × (10 s − the short acceleration phase), straight along +x.
+    let r = sim.robot();
+    assert!(r.position.x > 1.45 && r.position.x < 1.5, "{:?}", r.position);
+    assert!(r.position.y.abs() < 1e-3 && r.heading.abs() < 1e-3);
+}
+
+#[test]
+fn larger_commands_are_clamped() {
+    let (_, samples) = drive(&open_world(""), 1.0, 5.0, 5.0);
+    let max = samples.iter().map(|s| s.1.abs().max(s.2.abs())).fold(0.0, f64::max);
+    assert!(max <= MAX_WHEEL_SPEED * 1.005, "peak wheel speed {max}");
+    let (_, samples) = drive(&open_world(""), -3.0, -3.0, 5.0);
+    let last = samples.last().unwrap();
+    assert!((last.1 + 0.15).abs() < 1e-3 && (last.2 + 0.15).abs() < 1e-3, "reverse is clamped too: {last:?}");
+}
+
+#[test]
+fn spin_in_place_matches_differential_drive_kinematics() {
+    let (sim, _) = drive(&open_world(""), -0.1, 0.1, 5.0);
+    let expected = (0.1 - -0.1) / WHEEL_BASE;
+    let r = sim.robot();
+    assert!((r.yaw_rate - expected).abs() < expected * 0.01, "yaw rate {} vs {expected}", r.yaw_rate);
+    assert!(r.position.norm() < 0.01, "stays in place: {:?}", r.position);
+}
+
+#[test]
+fn arc_radius_matches_differential_drive_kinematics() {
+    let (vl, vr) = (0.05, 0.15);
+    let world = open_world("");
+    let mut sim =
+        Simulation::new(&world, SimConfig { time_limit: Some(20.0), ..SimConfig::default() }).unwrap();
+    let mut plugin = ConstantSpeeds(WheelCommand { left: vl, right: vr });
+    let omega = (vr - vl) / WHEEL_BASE;
+    let v = (vl + vr) / 2.0;
+    let radius = v / omega;
+    let mut centres = Vec::new();
+    while sim.step(&mut [&mut plugin as &mut dyn Plugin]) {
+        if sim.time() < 2.0 {
+            continue; // past the acceleration transient
+        }
+        let r = sim.robot();
+        assert!((r.yaw_rate - omega).abs() < omega * 0.01, "yaw rate {} vs {omega}", r.yaw_rate);
+        let speed = r.velocity.norm();
+        assert!((speed - v).abs() < v * 0.01, "speed {speed} vs {v}");
+        // Centre of curvature: a radius to the left of the heading.
+        let (s, c) = r.heading.sin_cos();
+        centres.push((r.position.x - radius * s, r.position.y + radius * c));
+    }
+    // One fixed centre, i.e. the centre drives a circle of radius v/ω (within 1 %).
+    let (cx, cy) = centres[0];
+    for (x, y) in &centres {
+        assert!((x - cx).hypot(y - cy) < radius * 0.01, "centre drifted to ({x}, {y}) from ({cx}, {cy})");
+    }
+    // It went round more than once.
+    assert!(sim.robot().heading.abs() < 7.0 && omega * 18.0 > std::f64::consts::TAU);
+}
+
+#[test]
+fn driving_into_a_wall_stops_with_a_contact_and_no_tunnelling() {
+    for speed in [0.03, 0.08, 0.15] {
+        let world = open_world("Rect(center: (1.0, 0.0), size: (0.05, 2.0))");
+        let (sim, _) = drive(&world, speed, speed, 40.0);
+        let outcome = sim.outcome().unwrap();
+        assert!(outcome.collisions >= 1, "speed {speed}: no contact reported");
+        assert!(outcome.contacts[0].with == neurofuzzy_nav::sim::ContactWith::Obstacle(0));
+        let x = sim.robot().position.x;
+        // The wall's near face is at 0.975; the robot's front is x + 0.125.
+        assert!(x + 0.125 < 0.975 + 0.01 && x > 0.8, "speed {speed}: robot centre at {x}");
+        assert!(sim.robot().velocity.norm() < 0.01, "speed {speed}: still moving");
+    }
+}
+
+#[test]
+fn the_same_world_gives_the_same_trajectory_bit_for_bit() {
+    let world = open_world("Circle(center: (1.5, 0.3), radius: 0.2)");
+    let run = || {
+        let mut sim =
+            Simulation::new(&world, SimConfig { time_limit: Some(20.0), ..SimConfig::default() }).unwrap();
+        let mut plugin = neurofuzzy_nav::sim::Scripted(vec![
+            (0.0, WheelCommand { left: 0.15, right: 0.12 }),
+            (5.0, WheelCommand { left: 0.1, right: 0.15 }),
+        ]);
+        let mut poses = Vec::new();
+        while sim.step(&mut [&mut plugin]) {
+            let r = sim.robot();
+            poses.push((r.position.x.to_bits(), r.position.y.to_bits(), r.heading.to_bits()));
+        }
+        poses
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn odometer_reads_the_body_not_the_command() {
+    // Pushing against a wall the command stays at 0.15 m/s but the measured speed drops to 0.
+    let world = open_world("Rect(center: (0.5, 0.0), size: (0.05, 2.0))");
+    let (sim, _) = drive(&world, 0.15, 0.15, 10.0);
+    assert_eq!(sim.command().left, 0.15);
+    assert!(sim.odometry().speed().abs() < 0.01, "{:?}", sim.odometry());
+}
