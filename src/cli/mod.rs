@@ -1,0 +1,56 @@
+//! Command-line interface. Each subcommand lives in its own module; they share the parameter and
+//! rule-set choices of [`choice`].
+
+mod check;
+mod choice;
+mod export_fll;
+mod infer;
+mod run;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Errors reach the user as one line on stderr; library errors already name file, line and column.
+pub type CliResult = Result<(), Box<dyn std::error::Error>>;
+
+#[derive(Parser)]
+#[command(
+    name = "nfnav",
+    version,
+    about = "Zhu & Yang's neurofuzzy robot navigation: controller, simulator, tools"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a world file and say what it contains.
+    Check(check::Args),
+    /// Write the controller in the FuzzyLite Language (paper units) to stdout or a file.
+    ExportFll(export_fll::Args),
+    /// Run one headless episode in a world and print a summary.
+    Run(run::Args),
+    /// Read CSV rows `d_left,d_front,d_right,theta,speed` (m, m, m, rad CCW, m/s) on stdin and
+    /// print `a_left,a_right` (m/s²) per row.
+    Infer(infer::Args),
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::ExportFll(args) => export_fll::run(args),
+        Command::Infer(args) => infer::run(args),
+        Command::Run(args) => run::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("nfnav: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

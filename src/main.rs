@@ -1,0 +1,7 @@
+//! `nfnav`: the command-line front end of neurofuzzy-nav.
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
+}
