@@ -1,0 +1,119 @@
+//! The neurofuzzy controller as a per-control-period plugin: sonar groups, target sensor and
+//! odometer in; wheel-speed commands out.
+
+use crate::fuzzy::{Accelerations, Controller, Inputs};
+use crate::robot::MAX_WHEEL_SPEED;
+use crate::sim::{ControlContext, Plugin};
+
+use super::memory::{MemoryConfig, MemoryState, StateMemory};
+use super::wheel_model::WheelSpeedModel;
+
+/// How the navigator turns controller outputs into motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NavigatorConfig {
+    pub wheel_model: WheelSpeedModel,
+    /// The state memory strategy, or `None` to switch it off (the ablation).
+    pub memory: Option<MemoryConfig>,
+    /// Lowest wheel-speed command, m/s: negative lets a wheel reverse (the rule base commands NB
+    /// at low speed, which turns the robot on the spot only if a wheel may go backwards).
+    pub min_wheel_speed: f64,
+}
+
+impl Default for NavigatorConfig {
+    fn default() -> Self {
+        NavigatorConfig {
+            wheel_model: WheelSpeedModel::default(),
+            memory: Some(MemoryConfig::default()),
+            min_wheel_speed: -MAX_WHEEL_SPEED,
+        }
+    }
+}
+
+/// What the navigator did in the latest control period.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct NavigatorStep {
+    /// Inputs given to the controller (SI; the bearing is the assumed one in states 1/2).
+    pub inputs: Inputs,
+    pub accel: Accelerations,
+    pub state: MemoryState,
+    pub d_m: f64,
+    pub d_c: f64,
+}
+
+/// The controller plugin.
+pub struct Navigator {
+    controller: Controller,
+    config: NavigatorConfig,
+    memory: Option<StateMemory>,
+    strengths: Vec<f64>,
+    last: NavigatorStep,
+    /// Control periods spent in each memory state (0, 1, 2).
+    pub state_periods: [u64; 3],
+}
+
+impl Navigator {
+    pub fn new(controller: Controller, config: NavigatorConfig) -> Self {
+        let n = controller.rules().len();
+        Navigator {
+            memory: config.memory.map(StateMemory::new),
+            controller,
+            config,
+            strengths: vec![0.0; n],
+            last: NavigatorStep::default(),
+            state_periods: [0; 3],
+        }
+    }
+
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+    pub fn config(&self) -> &NavigatorConfig {
+        &self.config
+    }
+    pub fn last(&self) -> &NavigatorStep {
+        &self.last
+    }
+    /// Firing strength of each rule in the latest period (rule-base order).
+    pub fn strengths(&self) -> &[f64] {
+        &self.strengths
+    }
+}
+
+impl Plugin for Navigator {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        let s = *ctx.sim.sensors();
+        let (state, bearing, d_m) = match &mut self.memory {
+            Some(m) => {
+                let d = m.update(s.groups, s.target);
+                (d.state, d.bearing, d.d_m)
+            }
+            None => (MemoryState::Normal, s.target.bearing, f64::NAN),
+        };
+        let inputs = Inputs {
+            d_left: s.groups.left,
+            d_front: s.groups.front,
+            d_right: s.groups.right,
+            target_bearing: bearing,
+            speed: s.odometry.speed(),
+        };
+        let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
+        let dt = ctx.sim.steps_per_control() as f64 * ctx.sim.config().physics_dt;
+        *ctx.command =
+            self.config.wheel_model.command(accel, *ctx.command, s.odometry, dt, self.config.min_wheel_speed);
+        self.state_periods[state.number() as usize] += 1;
+        self.last = NavigatorStep { inputs, accel, state, d_m, d_c: s.target.distance };
+
+        let t = &mut *ctx.telemetry;
+        t.set("inputs/d_left", inputs.d_left);
+        t.set("inputs/d_front", inputs.d_front);
+        t.set("inputs/d_right", inputs.d_right);
+        t.set("inputs/target_bearing", inputs.target_bearing);
+        t.set("inputs/speed", inputs.speed);
+        t.set("accel/left", accel.left);
+        t.set("accel/right", accel.right);
+        t.set("memory/state", state.number() as f64);
+        t.set("memory/d_m", d_m);
+        t.set("memory/d_c", s.target.distance);
+        t.set_array("rules/strength", &self.strengths);
+    }
+}
