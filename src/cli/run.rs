@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use neurofuzzy_nav::nav::{MemoryConfig, Navigator, NavigatorConfig, WheelSpeedModel};
-use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 use super::CliResult;
@@ -65,13 +65,21 @@ pub struct Args {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
+    /// Write the trajectory (one row per control period) to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    trace: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> CliResult {
     let world = World::load(&args.world)?;
     let mut navigator = args.nav.navigator()?;
     let mut sim = Simulation::new(&world, args.nav.sim_config())?;
-    let outcome = sim.run(&mut [&mut navigator as &mut dyn Plugin]);
+    let mut recorder = Recorder::new();
+    let outcome = sim.run(&mut [&mut navigator as &mut dyn Plugin, &mut recorder]);
+    if let Some(path) = &args.trace {
+        std::fs::write(path, recorder.to_csv())
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    }
     if args.json {
         println!("{}", serde_json::to_string(&outcome)?);
     } else {

@@ -50,8 +50,8 @@ pub struct MemoryConfig {
     pub increasing_periods: u32,
     /// Smallest growth of |θ_d| in one period that counts, degrees.
     pub min_increase_deg: f64,
-    /// An obstacle is "on that side" when that side's sonar group is the nearest of the three and
-    /// closer than this, m.
+    /// An obstacle is "on that side" when that side's sonar group reads less than this and no
+    /// more than the other side's, m.
     pub obstacle_range: f64,
     /// Leave states 1/2 when D_c < D_m − this margin, m.
     pub exit_margin: f64,
@@ -113,9 +113,10 @@ impl StateMemory {
 
         match self.state {
             MemoryState::Normal => {
-                let nearest = groups.left.min(groups.front).min(groups.right);
-                let on_left = groups.left <= nearest && groups.left < c.obstacle_range;
-                let on_right = groups.right <= nearest && groups.right < c.obstacle_range;
+                // "Obstacles on that side": that side's group sees something and sees it nearer
+                // than the other side (the front may be nearer still, as at a wall).
+                let on_left = groups.left < c.obstacle_range && groups.left <= groups.right;
+                let on_right = groups.right < c.obstacle_range && groups.right <= groups.left;
                 if self.growing_for >= c.increasing_periods {
                     if target.bearing > 0.0 && on_left {
                         self.enter(MemoryState::Left, d_c);

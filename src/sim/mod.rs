@@ -15,6 +15,7 @@
 mod drive;
 pub mod metrics;
 pub mod plugin;
+pub mod recorder;
 pub mod sensors;
 pub mod sonar;
 
@@ -25,6 +26,7 @@ use rapier2d::prelude::*;
 
 pub use metrics::{Contact, ContactWith, Outcome};
 pub use plugin::{ConstantSpeeds, ControlContext, Plugin, Scripted, Telemetry, WheelCommand};
+pub use recorder::{Recorder, Sample};
 pub use sensors::{Odometry, Sensors, SonarGroups, TargetReading};
 
 use crate::robot::{ROBOT_RADIUS, RobotSpec, WHEEL_BASE};
