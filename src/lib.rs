@@ -18,6 +18,7 @@
 
 pub mod fuzzy;
 pub mod nav;
+pub mod rerun_log;
 pub mod robot;
 pub mod ron_file;
 pub mod sim;

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use neurofuzzy_nav::nav::{MemoryConfig, Navigator, NavigatorConfig, WheelSpeedModel};
+use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
@@ -65,6 +66,9 @@ pub struct Args {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
+    /// Record the run for the Rerun viewer into this `.rrd` file.
+    #[arg(long, value_name = "OUT.rrd")]
+    rrd: Option<PathBuf>,
     /// Write the trajectory (one row per control period) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     trace: Option<PathBuf>,
@@ -75,7 +79,18 @@ pub fn run(args: Args) -> CliResult {
     let mut navigator = args.nav.navigator()?;
     let mut sim = Simulation::new(&world, args.nav.sim_config())?;
     let mut recorder = Recorder::new();
-    let outcome = sim.run(&mut [&mut navigator as &mut dyn Plugin, &mut recorder]);
+    let mut logger = match &args.rrd {
+        Some(path) => Some(RerunLogger::new(rerun_log::save_to(path, "nfnav")?)),
+        None => None,
+    };
+    let mut plugins: Vec<&mut dyn Plugin> = vec![&mut navigator, &mut recorder];
+    if let Some(l) = logger.as_mut() {
+        plugins.push(l);
+    }
+    let outcome = sim.run(&mut plugins);
+    if let Some(l) = logger {
+        l.finish()?;
+    }
     if let Some(path) = &args.trace {
         std::fs::write(path, recorder.to_csv())
             .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;

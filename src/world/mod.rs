@@ -203,3 +203,52 @@ impl World {
         validate::validate(self)
     }
 }
+
+/// A drawable outline of an obstacle: a line through `points` drawn `half_width` m either side
+/// (0 for a hairline), closed for area shapes. Used by the Rerun logger and the SVG plots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    pub points: Vec<Point>,
+    pub half_width: f64,
+}
+
+impl Obstacle {
+    /// Outline in the obstacle's own frame, offset by `origin` (a mover's position).
+    pub fn outline(&self, origin: Point) -> Outline {
+        let at = |x: f64, y: f64| Point::new(origin.x + x, origin.y + y);
+        match self {
+            Obstacle::Circle { center, radius } => Outline {
+                points: (0..=48)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / 48.0;
+                        at(center.x + radius * a.cos(), center.y + radius * a.sin())
+                    })
+                    .collect(),
+                half_width: 0.0,
+            },
+            Obstacle::Rect { center, size, angle_deg } => {
+                let (s, c) = angle_deg.to_radians().sin_cos();
+                let (hx, hy) = (size.0 / 2.0, size.1 / 2.0);
+                let corner = |x: f64, y: f64| at(center.x + c * x - s * y, center.y + s * x + c * y);
+                Outline {
+                    points: vec![
+                        corner(-hx, -hy),
+                        corner(hx, -hy),
+                        corner(hx, hy),
+                        corner(-hx, hy),
+                        corner(-hx, -hy),
+                    ],
+                    half_width: 0.0,
+                }
+            }
+            Obstacle::Polygon { points } => {
+                let mut p: Vec<Point> = points.iter().map(|p| at(p.x, p.y)).collect();
+                p.push(p[0]);
+                Outline { points: p, half_width: 0.0 }
+            }
+            Obstacle::Polyline { points, thickness } => {
+                Outline { points: points.iter().map(|p| at(p.x, p.y)).collect(), half_width: thickness / 2.0 }
+            }
+        }
+    }
+}
