@@ -5,6 +5,7 @@ mod check;
 mod choice;
 mod export_fll;
 mod infer;
+mod plot;
 mod run;
 
 use std::process::ExitCode;
@@ -33,6 +34,9 @@ enum Command {
     ExportFll(export_fll::Args),
     /// Run one headless episode in a world and print a summary.
     Run(run::Args),
+    /// Run an episode and draw the world, the trajectory, the sonar echoes and the target's path
+    /// to an SVG file (`--speeds` adds the wheel-speed profile).
+    Plot(plot::Args),
     /// Read CSV rows `d_left,d_front,d_right,theta,speed` (m, m, m, rad CCW, m/s) on stdin and
     /// print `a_left,a_right` (m/s²) per row.
     Infer(infer::Args),
@@ -45,6 +49,7 @@ pub fn main() -> ExitCode {
         Command::ExportFll(args) => export_fll::run(args),
         Command::Infer(args) => infer::run(args),
         Command::Run(args) => run::run(args),
+        Command::Plot(args) => plot::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,177 @@
+//! `nfnav plot WORLD.ron -o OUT.svg`: a picture like the paper's figures: the world, the
+//! trajectory, the points the sonars detected and the target's path; `--speeds` adds the wheel
+//! speed profile (Figs 15, 17).
+
+use std::path::PathBuf;
+
+use neurofuzzy_nav::sim::{Plugin, Recorder, Simulation};
+use neurofuzzy_nav::world::{Point, World};
+use plotters::prelude::*;
+
+use super::CliResult;
+use super::run::NavArgs;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The world file.
+    world: PathBuf,
+    #[command(flatten)]
+    nav: NavArgs,
+    /// Add the wheel-speed profile below the map.
+    #[arg(long)]
+    speeds: bool,
+    /// Output SVG file.
+    #[arg(short, long, value_name = "OUT.svg")]
+    output: PathBuf,
+}
+
+pub fn run(args: Args) -> CliResult {
+    let world = World::load(&args.world)?;
+    let mut navigator = args.nav.navigator()?;
+    let mut recorder = Recorder::new();
+    let mut sim = Simulation::new(&world, args.nav.sim_config())?;
+    let outcome = sim.run(&mut [&mut navigator as &mut dyn Plugin, &mut recorder]);
+    let size = if args.speeds { (800, 1100) } else { (800, 800) };
+    let root = SVGBackend::new(&args.output, size).into_drawing_area();
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        root.fill(&WHITE)?;
+        let (map, speeds) =
+            if args.speeds { root.split_vertically(800) } else { (root.clone(), root.clone()) };
+        draw_map(&map, &world, &recorder, &outcome)?;
+        if args.speeds {
+            draw_speeds(&speeds, &recorder)?;
+        }
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| format!("{}: cannot draw: {e}", args.output.display()))?;
+    println!(
+        "{}: {} in {:.1} s, path {:.2} m, {} contacts; picture written to {}",
+        outcome.world,
+        if outcome.reached { "reached" } else { "not reached" },
+        outcome.time_s,
+        outcome.path_length_m,
+        outcome.collisions,
+        args.output.display()
+    );
+    Ok(())
+}
+
+fn bounds(world: &World, rec: &Recorder) -> (f64, f64, f64, f64) {
+    let mut pts: Vec<Point> =
+        world.obstacles.iter().flat_map(|o| o.outline(Point::default()).points).collect();
+    pts.extend(rec.path());
+    pts.extend(rec.samples.iter().map(|s| s.target));
+    let (mut x0, mut y0, mut x1, mut y1) =
+        (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in pts {
+        (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+    }
+    // Square, with a margin.
+    let side = (x1 - x0).max(y1 - y0) + 1.0;
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    (cx - side / 2.0, cy - side / 2.0, cx + side / 2.0, cy + side / 2.0)
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+fn draw_map(
+    area: &Area<'_>,
+    world: &World,
+    rec: &Recorder,
+    outcome: &neurofuzzy_nav::sim::Outcome,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (x0, y0, x1, y1) = bounds(world, rec);
+    let caption = format!(
+        "{}: {} in {:.0} s, {:.1} m, {} contacts",
+        world.name,
+        if outcome.reached { "reached" } else { "not reached" },
+        outcome.time_s,
+        outcome.path_length_m,
+        outcome.collisions
+    );
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(40)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().x_desc("x (m)").y_desc("y (m)").light_line_style(WHITE).draw()?;
+    let grey = RGBColor(120, 120, 120);
+    for o in &world.obstacles {
+        let outline = o.outline(Point::default());
+        let pts: Vec<(f64, f64)> = outline.points.iter().map(|p| (p.x, p.y)).collect();
+        if outline.half_width > 0.0 {
+            // Thickness in pixels from metres.
+            let px = (outline.half_width * 2.0 * 800.0 / (x1 - x0)).max(1.0) as u32;
+            chart.draw_series(std::iter::once(PathElement::new(pts, grey.stroke_width(px))))?;
+        } else {
+            chart.draw_series(std::iter::once(Polygon::new(pts, grey.filled())))?;
+        }
+    }
+    if !world.expert_path.is_empty() {
+        let pts: Vec<(f64, f64)> = world.expert_path.iter().map(|p| (p.x, p.y)).collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(pts, GREEN.stroke_width(1))))?
+            .label("expert path")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
+    }
+    // One dot per 5 cm cell, so long runs do not make huge pictures.
+    let cells: std::collections::BTreeSet<(i64, i64)> = rec
+        .echo_points()
+        .iter()
+        .map(|p| ((p.x / 0.05).round() as i64, (p.y / 0.05).round() as i64))
+        .collect();
+    chart
+        .draw_series(cells.iter().map(|&(i, j)| {
+            Circle::new((i as f64 * 0.05, j as f64 * 0.05), 1, RGBColor(240, 150, 0).filled())
+        }))?
+        .label("sonar echoes")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(240, 150, 0).filled()));
+    let target: Vec<(f64, f64)> = rec.samples.iter().map(|s| (s.target.x, s.target.y)).collect();
+    chart
+        .draw_series(std::iter::once(PathElement::new(target, RED.stroke_width(2))))?
+        .label("target")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    let path: Vec<(f64, f64)> = rec.path().iter().map(|p| (p.x, p.y)).collect();
+    chart
+        .draw_series(std::iter::once(PathElement::new(path, BLUE.stroke_width(2))))?
+        .label("robot")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    let s = world.robot.position;
+    chart.draw_series(std::iter::once(Circle::new((s.x, s.y), 5, BLUE.filled())))?;
+    if let Some(last) = rec.samples.last() {
+        chart.draw_series(std::iter::once(Circle::new((last.target.x, last.target.y), 6, RED.filled())))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+fn draw_speeds(area: &Area<'_>, rec: &Recorder) -> Result<(), Box<dyn std::error::Error>> {
+    let t1 = rec.samples.last().map_or(1.0, |s| s.time.max(1.0));
+    let mut chart = ChartBuilder::on(area)
+        .caption("wheel speeds", ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d(0.0..t1, -0.16..0.16)?;
+    chart.configure_mesh().x_desc("time (s)").y_desc("m/s").draw()?;
+    let series = |f: fn(&neurofuzzy_nav::sim::Sample) -> f64| -> Vec<(f64, f64)> {
+        rec.samples.iter().map(|s| (s.time, f(s))).collect()
+    };
+    chart
+        .draw_series(LineSeries::new(series(|s| s.odometry.left), BLUE.stroke_width(2)))?
+        .label("left wheel")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    chart
+        .draw_series(LineSeries::new(series(|s| s.odometry.right), RED.stroke_width(2)))?
+        .label("right wheel")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    Ok(())
+}
