@@ -1,0 +1,66 @@
+//! The command line: `infer` as a CSV filter, `export-fll`, and errors that name what is wrong.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn nfnav(args: &[&str], stdin: &str) -> (bool, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nfnav"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    (out.status.success(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+#[test]
+fn infer_reads_si_rows_and_prints_accelerations() {
+    let (ok, out, _) =
+        nfnav(&["infer"], "d_left,d_front,d_right,theta,speed\n2.55,2.55,2.55,0,0\n2.55,0.3,2.55,0.0,0.0\n");
+    assert!(ok);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "a_left,a_right");
+    // Free space, target ahead, standing: rule 3 alone, PB PB = (9.5, 9.4) cm/s².
+    let a: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+    assert!((a[0] - 0.095).abs() < 1e-12 && (a[1] - 0.094).abs() < 1e-12, "{a:?}");
+    let b: Vec<f64> = lines[2].split(',').map(|v| v.parse().unwrap()).collect();
+    assert!(b[1] > b[0], "a wall ahead turns the robot left: {b:?}");
+    // The initial parameters and the 38 rules are selectable.
+    let (ok, out, _) =
+        nfnav(&["infer", "--params", "paper-initial", "--rules", "paper38"], "2.55,2.55,2.55,0,0\n");
+    assert!(ok);
+    assert_eq!(out.trim(), "0.1,0.1");
+}
+
+#[test]
+fn a_bad_row_is_an_error_naming_its_line() {
+    let (ok, _, err) = nfnav(&["infer"], "2.55,2.55,2.55,0,0\n1,2,x,0,0\n");
+    assert!(!ok);
+    assert!(err.contains("<stdin>:2:") && err.contains("d_right"), "{err}");
+    let (ok, _, err) = nfnav(&["infer"], "1,2,3\n");
+    assert!(!ok && err.contains("<stdin>:1:") && err.contains("expected 5"), "{err}");
+}
+
+#[test]
+fn bad_parameter_files_are_errors_with_a_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.ron");
+    let text = neurofuzzy_nav::fuzzy::Params::paper_tuned().to_ron().replacen("160.0", "-1.0", 1);
+    std::fs::write(&p, text).unwrap();
+    let (ok, _, err) = nfnav(&["infer", "--params", p.to_str().unwrap()], "1,1,1,0,0\n");
+    assert!(!ok);
+    assert!(err.contains("p.ron:") && err.contains("greater than 0"), "{err}");
+}
+
+#[test]
+fn export_fll_writes_the_engine_in_paper_units() {
+    let (ok, out, _) = nfnav(&["export-fll", "--params", "paper-initial", "--rules", "paper38"], "");
+    assert!(ok);
+    assert!(out.starts_with("Engine: "));
+    assert!(out.contains("term: FAR Ramp 20.0 100.0"));
+    assert!(out.contains("term: LEFT Ramp 0.0 -45.0"));
+    assert_eq!(out.matches("  rule: ").count(), 38);
+}
