@@ -283,6 +283,11 @@ impl Simulation {
     pub fn physics(&self) -> &PhysicsWorld {
         &self.physics
     }
+    /// The Rapier world, mutable: for benchmarks and experiments that need the bare physics
+    /// (stepping it directly bypasses the drive, the movers and the metrics).
+    pub fn physics_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.physics
+    }
     /// The outcome, once the episode has ended.
     pub fn outcome(&self) -> Option<&Outcome> {
         self.finished.as_ref()

@@ -1,0 +1,115 @@
+//! The simulator's costs, each against a baseline measured in the same run:
+//! - `step/*/bare_rapier`: Rapier's own step of the same world (the baseline);
+//! - `step/*/full`: a whole simulated step (drive, movers, physics, metrics, and every tenth
+//!   step the sensors and the controller plugin), amortised per physics step;
+//! - `sonar_sweep/*`: one 9-sonar sweep;
+//! - `episode/*`: a 30 s episode unlogged and logged to an `.rrd` file (the logging overhead).
+//!
+//! Worlds: `dense` has 400 small obstacles in a 20 m × 20 m room; `small` is `u_trap.ron`.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use neurofuzzy_nav::fuzzy::Controller;
+use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::rerun_log::{self, RerunLogger};
+use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::world::{Motion, Obstacle, Point, RobotStart, World};
+
+fn dense_world() -> World {
+    // 20 × 20 grid of small discs and boxes, jittered deterministically, clear of the start.
+    let mut seed = 0x5eed_u64;
+    let mut rnd = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut obstacles = Vec::new();
+    for i in 0..20 {
+        for j in 0..20 {
+            let c = Point::new(0.5 + i as f64 + 0.4 * (rnd() - 0.5), 0.5 + j as f64 + 0.4 * (rnd() - 0.5));
+            if c.distance(Point::new(1.0, 10.0)) < 0.8 || c.distance(Point::new(19.0, 10.0)) < 0.5 {
+                obstacles.push(Obstacle::Circle { center: Point::new(c.x, c.y + 0.45), radius: 0.02 });
+                continue;
+            }
+            obstacles.push(if (i + j) % 2 == 0 {
+                Obstacle::Circle { center: c, radius: 0.05 + 0.1 * rnd() }
+            } else {
+                Obstacle::Rect {
+                    center: c,
+                    size: (0.1 + 0.1 * rnd(), 0.1 + 0.1 * rnd()),
+                    angle_deg: 90.0 * rnd(),
+                }
+            });
+        }
+    }
+    World {
+        name: "dense".into(),
+        robot: RobotStart { position: Point::new(1.0, 10.0), heading_deg: 0.0 },
+        target: Motion::Fixed(Point::new(19.0, 10.0)),
+        obstacles,
+        movers: vec![],
+        time_limit: 1e9,
+        reach_radius: 0.2,
+        expert_path: vec![],
+    }
+}
+
+fn worlds() -> [(&'static str, World); 2] {
+    let small = World::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/u_trap.ron").as_ref()).unwrap();
+    [("dense", dense_world()), ("small", small)]
+}
+
+fn endless() -> SimConfig {
+    SimConfig { time_limit: Some(1e9), stop_at_target: false, ..SimConfig::default() }
+}
+
+fn bench(c: &mut Criterion) {
+    for (name, world) in worlds() {
+        assert!(world.obstacles.len() >= if name == "dense" { 400 } else { 1 });
+        let mut g = c.benchmark_group(format!("step/{name}"));
+        let mut sim = Simulation::new(&world, endless()).unwrap();
+        let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+        // Warm up so both measurements start from a moving robot.
+        for _ in 0..100 {
+            sim.step(&mut [&mut nav as &mut dyn Plugin]);
+        }
+        g.bench_function("full", |b| b.iter(|| sim.step(&mut [&mut nav as &mut dyn Plugin])));
+        g.bench_function("bare_rapier", |b| b.iter(|| sim.physics_mut().step()));
+        g.finish();
+
+        let sim = Simulation::new(&world, endless()).unwrap();
+        let mut sim2 = sim;
+        sim2.step(&mut []);
+        c.bench_with_input(BenchmarkId::new("sonar_sweep", name), &sim2, |b, s| {
+            b.iter(|| black_box(s.sense()))
+        });
+    }
+
+    let world =
+        World::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/moving_obstacles.ron").as_ref()).unwrap();
+    let config = SimConfig { time_limit: Some(30.0), ..SimConfig::default() };
+    let dir = tempfile::tempdir().unwrap();
+    let mut g = c.benchmark_group("episode/30s");
+    g.sample_size(20);
+    g.bench_function("unlogged", |b| {
+        b.iter(|| {
+            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+            Simulation::new(&world, config.clone()).unwrap().run(&mut [&mut nav as &mut dyn Plugin])
+        })
+    });
+    g.bench_function("rrd_file", |b| {
+        b.iter(|| {
+            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+            let mut log = RerunLogger::new(rerun_log::save_to(&dir.path().join("b.rrd"), "bench").unwrap());
+            let o = Simulation::new(&world, config.clone())
+                .unwrap()
+                .run(&mut [&mut nav as &mut dyn Plugin, &mut log]);
+            log.finish().unwrap();
+            o
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
