@@ -26,9 +26,9 @@ use crate::sim::{ControlContext, Outcome, Plugin, Simulation};
 use crate::world::Point;
 
 /// Samples (control periods) per trail piece; each piece is one entity.
-pub const TRAIL_PIECE: usize = 600;
+pub const TRAIL_PIECE: usize = 300;
 /// The growing piece is re-logged every this many samples (the footprint every sample).
-pub const TRAIL_EVERY: usize = 5;
+pub const TRAIL_EVERY: usize = 10;
 
 /// Errors from the Rerun SDK.
 pub type RerunError = rerun::RecordingStreamError;
@@ -73,7 +73,46 @@ pub struct RerunLogger {
     target_trail: Vec<[f32; 2]>,
     trail_pieces: usize,
     full_path: Vec<[f32; 2]>,
+    columns: Columns,
     error: Option<RerunError>,
+}
+
+/// Per-period data buffered and sent as columns (`send_columns`): one call per entity every
+/// [`FLUSH_EVERY`] periods instead of one `log` call per entity per period, which is what makes
+/// logging cheap.
+#[derive(Default)]
+struct Columns {
+    times: Vec<f64>,
+    steps: Vec<i64>,
+    footprint: Vec<[f32; 2]>,
+    heading_vectors: Vec<[f32; 2]>,
+    heading_origins: Vec<[f32; 2]>,
+    sonar: Vec<Vec<[f32; 2]>>,
+    sonar_colors: Vec<Color>,
+    target: Vec<[f32; 2]>,
+    movers: Vec<Vec<[f32; 2]>>,
+    movers_per_row: usize,
+    strengths: Vec<Vec<f64>>,
+    /// Each time series with its own sample times (non-finite values are skipped).
+    series: Vec<(String, Vec<f64>, Vec<f64>)>,
+}
+
+/// Periods buffered before the columns are sent.
+pub const FLUSH_EVERY: usize = 100;
+
+impl Columns {
+    fn push_series(&mut self, name: String, t: f64, v: f64) {
+        if !v.is_finite() {
+            return;
+        }
+        match self.series.iter_mut().find(|(n, _, _)| *n == name) {
+            Some((_, ts, vs)) => {
+                ts.push(t);
+                vs.push(v);
+            }
+            None => self.series.push((name, vec![t], vec![v])),
+        }
+    }
 }
 
 fn xy(p: Point) -> [f32; 2] {
@@ -102,6 +141,7 @@ impl RerunLogger {
             target_trail: Vec::new(),
             trail_pieces: 0,
             full_path: Vec::new(),
+            columns: Columns::default(),
             error: None,
         }
     }
@@ -113,6 +153,8 @@ impl RerunLogger {
 
     /// Flushes everything to the sink and reports the first error.
     pub fn finish(mut self) -> Result<(), Box<dyn std::error::Error>> {
+        let r = self.flush_columns();
+        self.keep(r);
         if let Some(e) = self.error.take() {
             return Err(e.into());
         }
@@ -166,6 +208,24 @@ impl RerunLogger {
                 &rerun::SeriesLines::new().with_names([label]).with_colors([color]),
             )?;
         }
+        // Colours of the entities sent as columns, once.
+        let r = ROBOT_RADIUS as f32;
+        self.rec.log_static(
+            self.path("world/map/robot/footprint"),
+            &rerun::Ellipses2D::update_fields().with_half_sizes([[r, r]]).with_colors([robot_color()]),
+        )?;
+        self.rec.log_static(
+            self.path("world/map/robot/heading"),
+            &rerun::Arrows2D::update_fields().with_colors([robot_color()]),
+        )?;
+        self.rec.log_static(
+            self.path("world/map/target"),
+            &rerun::Points2D::update_fields().with_colors([target_color()]).with_radii([0.12]),
+        )?;
+        self.rec.log_static(
+            self.path("world/map/movers"),
+            &rerun::LineStrips2D::update_fields().with_colors([Color::from_rgb(150, 60, 200)]),
+        )?;
         if !world.expert_path.is_empty() {
             let pts: Vec<[f32; 2]> = world.expert_path.iter().map(|&p| xy(p)).collect();
             self.rec.log_static(
@@ -178,78 +238,65 @@ impl RerunLogger {
 
     fn log_period(&mut self, ctx: &ControlContext<'_>) -> Result<(), RerunError> {
         let sim = ctx.sim;
-        self.rec.set_duration_secs("sim_time", sim.time());
-        self.rec.set_time_sequence("step", sim.step_count() as i64);
+        let t = sim.time();
         let robot = sim.robot();
         let p = xy(robot.position);
         let (s, c) = robot.heading.sin_cos();
+        let cols = &mut self.columns;
+        cols.times.push(t);
+        cols.steps.push(sim.step_count() as i64);
 
-        let circle: Vec<[f32; 2]> = (0..=32)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / 32.0;
-                [
-                    (robot.position.x + ROBOT_RADIUS * a.cos()) as f32,
-                    (robot.position.y + ROBOT_RADIUS * a.sin()) as f32,
-                ]
-            })
-            .collect();
-        self.rec.log(
-            self.path("world/map/robot/footprint"),
-            &rerun::LineStrips2D::new([circle]).with_colors([robot_color()]),
-        )?;
-        self.rec.log(
-            self.path("world/map/robot/heading"),
-            &rerun::Arrows2D::from_vectors([[(0.3 * c) as f32, (0.3 * s) as f32]])
-                .with_origins([p])
-                .with_colors([robot_color()]),
-        )?;
+        cols.footprint.push(p);
+        cols.heading_vectors.push([(0.3 * c) as f32, (0.3 * s) as f32]);
+        cols.heading_origins.push(p);
 
         // Sonar cones clipped at their readings.
         let sonar = sim.sensors().sonar;
         let half = (CONE_DEG / 2.0).to_radians();
-        let cones: Vec<Vec<[f32; 2]>> = ANGLES_DEG
-            .iter()
-            .zip(sonar)
-            .map(|(a, d)| {
-                let axis = robot.heading + a.to_radians();
-                let o = [
-                    robot.position.x + RING_RADIUS * axis.cos(),
-                    robot.position.y + RING_RADIUS * axis.sin(),
-                ];
-                let mut pts = vec![[o[0] as f32, o[1] as f32]];
-                for k in 0..=6 {
-                    let b = axis - half + 2.0 * half * k as f64 / 6.0;
-                    pts.push([(o[0] + d * b.cos()) as f32, (o[1] + d * b.sin()) as f32]);
-                }
-                pts.push(pts[0]);
-                pts
-            })
-            .collect();
-        let colors: Vec<Color> = sonar
-            .iter()
-            .map(|&d| if d < MAX_RANGE { Color::from_rgb(240, 150, 0) } else { Color::from_rgb(80, 80, 80) })
-            .collect();
-        self.rec
-            .log(self.path("world/map/robot/sonar"), &rerun::LineStrips2D::new(cones).with_colors(colors))?;
+        for (a, d) in ANGLES_DEG.iter().zip(sonar) {
+            let axis = robot.heading + a.to_radians();
+            let o =
+                [robot.position.x + RING_RADIUS * axis.cos(), robot.position.y + RING_RADIUS * axis.sin()];
+            let mut pts = vec![[o[0] as f32, o[1] as f32]];
+            for k in 0..=2 {
+                let b = axis - half + half * k as f64;
+                pts.push([(o[0] + d * b.cos()) as f32, (o[1] + d * b.sin()) as f32]);
+            }
+            pts.push(pts[0]);
+            cols.sonar.push(pts);
+            cols.sonar_colors.push(if d < MAX_RANGE {
+                Color::from_rgb(240, 150, 0)
+            } else {
+                Color::from_rgb(80, 80, 80)
+            });
+        }
 
         let target = sim.target_position();
-        self.rec.log(
-            self.path("world/map/target"),
-            &rerun::Points2D::new([xy(target)]).with_radii([0.12]).with_colors([target_color()]),
-        )?;
-        let movers: Vec<Vec<[f32; 2]>> = sim
-            .world()
-            .movers
-            .iter()
-            .zip(sim.mover_positions())
-            .map(|(m, at)| m.shape.outline(at).points.into_iter().map(xy).collect())
-            .collect();
-        if !movers.is_empty() {
-            self.rec.log(
-                self.path("world/map/movers"),
-                &rerun::LineStrips2D::new(movers).with_colors([Color::from_rgb(150, 60, 200)]),
-            )?;
+        cols.target.push(xy(target));
+        let world = sim.world();
+        cols.movers_per_row = world.movers.len();
+        for (m, at) in world.movers.iter().zip(sim.mover_positions()) {
+            cols.movers.push(m.shape.outline(at).points.into_iter().map(xy).collect());
         }
+
+        let cmd = *ctx.command;
+        let odo = sim.sensors().odometry;
+        for (name, v) in [
+            ("plots/wheel_speed/left_cmd", cmd.left),
+            ("plots/wheel_speed/right_cmd", cmd.right),
+            ("plots/wheel_speed/left_measured", odo.left),
+            ("plots/wheel_speed/right_measured", odo.right),
+        ] {
+            cols.push_series(format!("{}{name}", self.prefix), t, v);
+        }
+        for (name, v) in ctx.telemetry.scalars() {
+            cols.push_series(format!("{}plots/{name}", self.prefix), t, v);
+        }
+
+        cols.strengths.push(ctx.telemetry.array("rules/strength").map(<[f64]>::to_vec).unwrap_or_default());
+
+        self.rec.set_duration_secs("sim_time", t);
+        self.rec.set_time_sequence("step", sim.step_count() as i64);
 
         // Trails: the current piece grows; finished pieces stay as they were last logged.
         self.robot_trail.push(p);
@@ -275,24 +322,76 @@ impl RerunLogger {
             self.target_trail = vec![xy(target)];
             self.trail_pieces += 1;
         }
+        if self.columns.times.len() >= FLUSH_EVERY {
+            self.flush_columns()?;
+        }
+        Ok(())
+    }
 
-        let cmd = *ctx.command;
-        let odo = sim.sensors().odometry;
-        for (name, v) in [
-            ("plots/wheel_speed/left_cmd", cmd.left),
-            ("plots/wheel_speed/right_cmd", cmd.right),
-            ("plots/wheel_speed/left_measured", odo.left),
-            ("plots/wheel_speed/right_measured", odo.right),
-        ] {
-            self.rec.log(self.path(name), &rerun::Scalars::single(v))?;
+    /// Sends the buffered periods as columns.
+    fn flush_columns(&mut self) -> Result<(), RerunError> {
+        let cols = std::mem::take(&mut self.columns);
+        let n = cols.times.len();
+        if n == 0 {
+            return Ok(());
         }
-        for (name, v) in ctx.telemetry.scalars() {
-            if v.is_finite() {
-                self.rec.log(self.path(&format!("plots/{name}")), &rerun::Scalars::single(v))?;
-            }
+        let index = || {
+            [
+                rerun::TimeColumn::new_duration_secs("sim_time", cols.times.iter().copied()),
+                rerun::TimeColumn::new_sequence("step", cols.steps.iter().copied()),
+            ]
+        };
+        let ones = std::iter::repeat_n(1, n);
+        self.rec.send_columns(
+            self.path("world/map/robot/footprint"),
+            index(),
+            rerun::Ellipses2D::update_fields().with_centers(cols.footprint).columns(ones.clone())?,
+        )?;
+        self.rec.send_columns(
+            self.path("world/map/robot/heading"),
+            index(),
+            rerun::Arrows2D::update_fields()
+                .with_vectors(cols.heading_vectors)
+                .with_origins(cols.heading_origins)
+                .columns(ones.clone())?,
+        )?;
+        self.rec.send_columns(
+            self.path("world/map/robot/sonar"),
+            index(),
+            rerun::LineStrips2D::update_fields()
+                .with_strips(cols.sonar)
+                .with_colors(cols.sonar_colors)
+                .columns(std::iter::repeat_n(ANGLES_DEG.len(), n))?,
+        )?;
+        self.rec.send_columns(
+            self.path("world/map/target"),
+            index(),
+            rerun::Points2D::update_fields().with_positions(cols.target).columns(ones.clone())?,
+        )?;
+        if cols.movers_per_row > 0 {
+            self.rec.send_columns(
+                self.path("world/map/movers"),
+                index(),
+                rerun::LineStrips2D::update_fields()
+                    .with_strips(cols.movers)
+                    .columns(std::iter::repeat_n(cols.movers_per_row, n))?,
+            )?;
         }
-        if let Some(q) = ctx.telemetry.array("rules/strength") {
-            self.rec.log(self.path("rules/strength"), &rerun::BarChart::new(q.to_vec()))?;
+        if cols.strengths.iter().all(|q| !q.is_empty()) {
+            let tensors: Vec<rerun::components::TensorData> =
+                cols.strengths.into_iter().map(Into::into).collect();
+            self.rec.send_columns(
+                self.path("rules/strength"),
+                index(),
+                rerun::BarChart::update_fields().with_many_values(tensors).columns(ones.clone())?,
+            )?;
+        }
+        for (name, times, values) in cols.series {
+            self.rec.send_columns(
+                name,
+                [rerun::TimeColumn::new_duration_secs("sim_time", times)],
+                rerun::Scalars::new(values).columns_of_unit_batches()?,
+            )?;
         }
         Ok(())
     }
@@ -310,6 +409,8 @@ impl Plugin for RerunLogger {
     }
 
     fn on_finish(&mut self, sim: &Simulation, outcome: &Outcome) {
+        let r = self.flush_columns();
+        self.keep(r);
         self.rec.set_duration_secs("sim_time", sim.time());
         self.full_path.push(xy(sim.robot().position));
         let path = std::mem::take(&mut self.full_path);
