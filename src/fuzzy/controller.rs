@@ -18,6 +18,13 @@ struct CompiledRule {
     v: [f64; 2],
 }
 
+/// `min` for values known not to be NaN (memberships are always in [0, 1]): one instruction,
+/// where `f64::min` spends several on NaN handling in the hot loop.
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}
+
 /// The neurofuzzy controller: a parameter set and a rule base, ready to infer.
 ///
 /// Inference is total: any input, NaN and infinities included, gives finite accelerations within
@@ -149,16 +156,16 @@ impl Controller {
             let l = p[(bits >> 2) & 1];
             let f = p[2 + ((bits >> 1) & 1)];
             let r = p[4 + (bits & 1)];
-            *o = l.min(f).min(r);
+            *o = min(min(l, f), r);
         }
         // Motion patterns: θ_d term × 2 + r_s term.
         let mut motion = [0.0f64; 6];
         for (idx, mo) in motion.iter_mut().enumerate() {
-            *mo = p[6 + idx / 2].min(p[9 + idx % 2]);
+            *mo = min(p[6 + idx / 2], p[9 + idx % 2]);
         }
         let (mut sum_q, mut sum_l, mut sum_r) = (0.0, 0.0, 0.0);
         for (k, c) in self.compiled.iter().enumerate() {
-            let q = obstacle[c.obstacle_pattern as usize].min(motion[c.motion_pattern as usize]);
+            let q = min(obstacle[c.obstacle_pattern as usize], motion[c.motion_pattern as usize]);
             record(k, q);
             sum_q += q;
             sum_l += q * c.v[0];

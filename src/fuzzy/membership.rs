@@ -31,9 +31,9 @@ impl Shape {
             Shape::Z if u < m => 1.0,
             Shape::S | Shape::Z => ramp,
         };
-        // `max` with 0 clips the outside of the support; NaN in `p` (from a NaN `u`) becomes 0
-        // because `f64::max` returns the non-NaN operand.
-        p.max(0.0)
+        // Clip the outside of the support; NaN in `p` (from a NaN `u`) fails the comparison and
+        // becomes 0 too.
+        if p > 0.0 { p } else { 0.0 }
     }
 }
 
