@@ -8,6 +8,9 @@
 //! - [`world`]: worlds as RON files (obstacles, movers, targets), validated with located errors.
 //! - [`sim`]: the simulator on Rapier 2D: the robot on two wheel joints, sonar cone queries,
 //!   plugins, episode metrics.
+//! - [`nav`]: the controller as a per-control-period plugin, the wheel-speed models and the
+//!   state memory strategy (Section II-F).
+//! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with a dashboard.
 //! - [`robot`]: the paper's robot geometry and our physical parameters.
 //! - [`ron_file`]: RON files with errors that name the file, line and column.
 //!
