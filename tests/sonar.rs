@@ -21,6 +21,13 @@ fn nothing_in_range_reads_max_and_the_robot_never_sees_itself() {
     assert_eq!(sim.sense().sonar, [MAX_RANGE; 9]);
 }
 
+/// A robot at the origin heading +x with a pole of radius `pole` whose centre is `range` from the
+/// front sensor's origin, `off` rad off its axis.
+fn front_pole(range: f64, off: f64, pole: f64) -> Simulation {
+    let (x, y) = (FRONT.0 + range * off.cos(), FRONT.1 + range * off.sin());
+    sim_with(0.0, &format!("Circle(center: ({x:?}, {y:?}), radius: {pole:?})"), "", "Fixed((50.0, 50.0))")
+}
+
 #[test]
 fn a_thin_pole_anywhere_in_the_cone_is_seen_at_its_true_distance() {
     let pole = 0.01; // 2 cm diameter
@@ -28,13 +35,7 @@ fn a_thin_pole_anywhere_in_the_cone_is_seen_at_its_true_distance() {
         // The pole's centre within the cone, keeping the whole pole inside ±12.5°.
         for off_deg in [-11.0, -8.0, -4.0, 0.0, 3.0, 7.5, 11.0] {
             let a = f64::to_radians(off_deg);
-            let (x, y) = (FRONT.0 + range * a.cos(), FRONT.1 + range * a.sin());
-            let sim = sim_with(
-                0.0,
-                &format!("Circle(center: ({x:?}, {y:?}), radius: {pole:?})"),
-                "",
-                "Fixed((50.0, 50.0))",
-            );
+            let sim = front_pole(range, a, pole);
             let got = sim.sense().sonar[4];
             let want = range - pole;
             assert!((got - want).abs() < 0.01, "pole at {range} m, {off_deg}°: read {got}, true {want}");
@@ -49,13 +50,7 @@ fn a_pole_just_outside_the_cone_is_not_seen() {
     let off = 12.5f64.to_radians() + (pole / range).asin() + 0.5f64.to_radians();
     for sign in [-1.0, 1.0] {
         let a = sign * off;
-        let (x, y) = (FRONT.0 + range * a.cos(), FRONT.1 + range * a.sin());
-        let sim = sim_with(
-            0.0,
-            &format!("Circle(center: ({x:?}, {y:?}), radius: {pole:?})"),
-            "",
-            "Fixed((50.0, 50.0))",
-        );
+        let sim = front_pole(range, a, pole);
         assert_eq!(sim.sense().sonar[4], MAX_RANGE, "pole at {:.2}°", a.to_degrees());
     }
 }
