@@ -3,7 +3,8 @@
 //! - `step/*/full`: a whole simulated step (drive, movers, physics, metrics, and every tenth
 //!   step the sensors and the controller plugin), amortised per physics step;
 //! - `sonar_sweep/*`: one 9-sonar sweep;
-//! - `episode/*`: a 30 s episode unlogged and logged to an `.rrd` file (the logging overhead).
+//!
+//! The logging overhead is measured by `benches/logging.rs`.
 //!
 //! Worlds: `dense` has 400 small obstacles in a 20 m × 20 m room; `small` is `u_trap.ron`.
 
@@ -12,7 +13,6 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
-use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Motion, Obstacle, Point, RobotStart, World};
 
@@ -84,31 +84,6 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(s.sense()))
         });
     }
-
-    let world =
-        World::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/moving_obstacles.ron").as_ref()).unwrap();
-    let config = SimConfig { time_limit: Some(30.0), ..SimConfig::default() };
-    let dir = tempfile::tempdir().unwrap();
-    let mut g = c.benchmark_group("episode/30s");
-    g.sample_size(20);
-    g.bench_function("unlogged", |b| {
-        b.iter(|| {
-            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
-            Simulation::new(&world, config.clone()).unwrap().run(&mut [&mut nav as &mut dyn Plugin])
-        })
-    });
-    g.bench_function("rrd_file", |b| {
-        b.iter(|| {
-            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
-            let mut log = RerunLogger::new(rerun_log::save_to(&dir.path().join("b.rrd"), "bench").unwrap());
-            let o = Simulation::new(&world, config.clone())
-                .unwrap()
-                .run(&mut [&mut nav as &mut dyn Plugin, &mut log]);
-            log.finish().unwrap();
-            o
-        })
-    });
-    g.finish();
 }
 
 criterion_group!(benches, bench);

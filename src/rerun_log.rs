@@ -4,16 +4,24 @@
 //!
 //! What it logs, per control period unless said otherwise:
 //! - `world/map/obstacles`: static geometry, once (`world/map` flips y so it points up);
-//! - `world/map/movers`, `world/map/target`, `world/map/robot/footprint`,
-//!   `world/map/robot/heading`, `world/map/robot/sonar` (each cone clipped at its reading);
+//! - `world/map/movers/N`: each mover's outline once, statically, and its position each period;
+//! - `world/map/target`, `world/map/robot/footprint`, `world/map/robot/heading`,
+//!   `world/map/robot/sonar` (each cone clipped at its reading);
 //! - `world/map/robot/trail/NNN` and `world/map/target/trail/NNN`: the paths so far, in pieces
 //!   of [`TRAIL_PIECE`] samples so the data stays linear in the run's length; the whole path once
 //!   more, statically, at the end (`world/map/robot/path`);
 //! - `plots/wheel_speed/{left,right}_{cmd,measured}` (Figs 15, 17), `plots/accel/*`,
-//!   `plots/inputs/*`, `plots/memory/*` (state, D_m, D_c);
+//!   `plots/inputs/*`, `plots/memory/*` (state, D_m, D_c): every scalar the controller publishes;
 //! - `rules/strength`: the firing strength of every rule (a bar chart).
+//!
+//! Cost: the simulation thread only copies each period's numbers into a buffer; every
+//! [`FLUSH_EVERY`] periods the buffer goes to an encoder thread that builds the geometry and sends
+//! it as columns (`send_columns`). Building and sending on the simulation thread cost it about a
+//! fifth more time per period, mostly in the allocator.
 
 use std::path::Path;
+use std::sync::mpsc;
+use std::thread::JoinHandle;
 
 use rerun::blueprint::{
     BarChartView, Blueprint, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
@@ -21,12 +29,12 @@ use rerun::blueprint::{
 use rerun::{Color, RecordingStream, RecordingStreamBuilder};
 
 use crate::robot::ROBOT_RADIUS;
-use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, MAX_RANGE, RING_RADIUS};
+use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, COUNT, MAX_RANGE, RING_RADIUS};
 use crate::sim::{ControlContext, Outcome, Plugin, Simulation};
 use crate::world::Point;
 
 /// Samples (control periods) per trail piece; each piece is one entity.
-pub const TRAIL_PIECE: usize = 300;
+pub const TRAIL_PIECE: usize = 100;
 /// The growing piece is re-logged every this many samples (the footprint every sample).
 pub const TRAIL_EVERY: usize = 10;
 
@@ -69,42 +77,47 @@ pub struct RerunLogger {
     /// Prefix of every entity path ("" for one robot; e.g. "no_memory/" to put two runs in one
     /// recording side by side).
     prefix: String,
-    robot_trail: Vec<[f32; 2]>,
-    target_trail: Vec<[f32; 2]>,
-    trail_pieces: usize,
+    batch: Batch,
+    encoder: Option<EncoderThread>,
     full_path: Vec<[f32; 2]>,
-    columns: Columns,
     error: Option<RerunError>,
 }
 
-/// Per-period data buffered and sent as columns (`send_columns`): one call per entity every
-/// [`FLUSH_EVERY`] periods instead of one `log` call per entity per period, which is what makes
-/// logging cheap.
-#[derive(Default)]
-struct Columns {
-    times: Vec<f64>,
-    steps: Vec<i64>,
-    footprint: Vec<[f32; 2]>,
-    heading_vectors: Vec<[f32; 2]>,
-    heading_origins: Vec<[f32; 2]>,
-    sonar: Vec<Vec<[f32; 2]>>,
-    sonar_colors: Vec<Color>,
-    target: Vec<[f32; 2]>,
-    movers: Vec<Vec<[f32; 2]>>,
-    movers_per_row: usize,
-    strengths: Vec<Vec<f64>>,
-    /// Each time series with its own sample times (non-finite values are skipped).
-    series: Vec<(String, Vec<f64>, Vec<f64>)>,
-}
+/// The channel to the encoder thread and the thread itself (which returns its first error).
+type EncoderThread = (mpsc::Sender<Batch>, JoinHandle<Result<(), RerunError>>);
 
-/// Periods buffered before the columns are sent.
+/// Periods buffered before they are handed to the encoder thread.
 pub const FLUSH_EVERY: usize = 100;
 
-impl Columns {
-    fn push_series(&mut self, name: String, t: f64, v: f64) {
+/// One buffer of periods, as plain numbers.
+#[derive(Default)]
+struct Batch {
+    times: Vec<f64>,
+    steps: Vec<i64>,
+    /// x, y, heading.
+    poses: Vec<[f64; 3]>,
+    sonar: Vec<[f64; COUNT]>,
+    targets: Vec<[f32; 2]>,
+    /// Per period, every mover's position, row-major.
+    movers: Vec<[f32; 3]>,
+    mover_count: usize,
+    /// Each time series (path without the prefix), with its own sample times: non-finite values
+    /// are left out.
+    series: Vec<(&'static str, Vec<f64>, Vec<f64>)>,
+    strengths: Vec<f32>,
+    rules: usize,
+}
+
+impl Batch {
+    fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    fn push_series(&mut self, name: &'static str, t: f64, v: f64) {
         if !v.is_finite() {
             return;
         }
+        // The same names arrive in the same order every period, so the search is short.
         match self.series.iter_mut().find(|(n, _, _)| *n == name) {
             Some((_, ts, vs)) => {
                 ts.push(t);
@@ -127,6 +140,10 @@ fn target_color() -> Color {
     Color::from_rgb(230, 60, 40)
 }
 
+fn prefixed(prefix: &str, p: &str) -> String {
+    format!("{prefix}{p}")
+}
+
 impl RerunLogger {
     pub fn new(rec: RecordingStream) -> Self {
         Self::with_prefix(rec, "")
@@ -137,11 +154,9 @@ impl RerunLogger {
         RerunLogger {
             rec,
             prefix: prefix.to_string(),
-            robot_trail: Vec::new(),
-            target_trail: Vec::new(),
-            trail_pieces: 0,
+            batch: Batch::default(),
+            encoder: None,
             full_path: Vec::new(),
-            columns: Columns::default(),
             error: None,
         }
     }
@@ -151,9 +166,10 @@ impl RerunLogger {
         self.error.as_ref()
     }
 
-    /// Flushes everything to the sink and reports the first error.
+    /// Sends what is buffered, waits for the encoder thread, flushes everything to the sink and
+    /// reports the first error.
     pub fn finish(mut self) -> Result<(), Box<dyn std::error::Error>> {
-        let r = self.flush_columns();
+        let r = self.stop_encoder();
         self.keep(r);
         if let Some(e) = self.error.take() {
             return Err(e.into());
@@ -163,12 +179,48 @@ impl RerunLogger {
     }
 
     fn path(&self, p: &str) -> String {
-        format!("{}{p}", self.prefix)
+        prefixed(&self.prefix, p)
     }
 
     fn keep(&mut self, r: Result<(), RerunError>) {
         if let (Err(e), None) = (r, &self.error) {
             self.error = Some(e);
+        }
+    }
+
+    /// Hands the buffered periods to the encoder thread (started on first use).
+    fn hand_over(&mut self) {
+        if self.batch.len() == 0 {
+            return;
+        }
+        let batch = std::mem::take(&mut self.batch);
+        let (tx, _) = self.encoder.get_or_insert_with(|| {
+            let (tx, rx) = mpsc::channel::<Batch>();
+            let mut encoder = Encoder::new(self.rec.clone(), self.prefix.clone());
+            let handle = std::thread::Builder::new()
+                .name("rerun_log encoder".into())
+                .spawn(move || {
+                    for batch in rx {
+                        encoder.send(batch)?;
+                    }
+                    Ok(())
+                })
+                .expect("cannot spawn the Rerun encoder thread");
+            (tx, handle)
+        });
+        // A send fails only if the thread has ended, i.e. with an error that join reports.
+        let _ = tx.send(batch);
+    }
+
+    /// Sends the rest and waits for the encoder thread; returns its first error.
+    fn stop_encoder(&mut self) -> Result<(), RerunError> {
+        self.hand_over();
+        match self.encoder.take() {
+            Some((tx, handle)) => {
+                drop(tx);
+                handle.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            }
+            None => Ok(()),
         }
     }
 
@@ -222,10 +274,16 @@ impl RerunLogger {
             self.path("world/map/target"),
             &rerun::Points2D::update_fields().with_colors([target_color()]).with_radii([0.12]),
         )?;
-        self.rec.log_static(
-            self.path("world/map/movers"),
-            &rerun::LineStrips2D::update_fields().with_colors([Color::from_rgb(150, 60, 200)]),
-        )?;
+        // Movers only translate: each outline is logged once in its own frame, and each period
+        // only moves that frame.
+        for (i, m) in world.movers.iter().enumerate() {
+            let outline = m.shape.outline(Point::default());
+            self.rec.log_static(
+                self.path(&format!("world/map/movers/{i}")),
+                &rerun::LineStrips2D::new([outline.points.into_iter().map(xy).collect::<Vec<_>>()])
+                    .with_colors([Color::from_rgb(150, 60, 200)]),
+            )?;
+        }
         if !world.expert_path.is_empty() {
             let pts: Vec<[f32; 2]> = world.expert_path.iter().map(|&p| xy(p)).collect();
             self.rec.log_static(
@@ -236,48 +294,20 @@ impl RerunLogger {
         Ok(())
     }
 
-    fn log_period(&mut self, ctx: &ControlContext<'_>) -> Result<(), RerunError> {
+    /// Copies this period's numbers; nothing is built or sent here.
+    fn record_period(&mut self, ctx: &ControlContext<'_>) {
         let sim = ctx.sim;
         let t = sim.time();
         let robot = sim.robot();
-        let p = xy(robot.position);
-        let (s, c) = robot.heading.sin_cos();
-        let cols = &mut self.columns;
-        cols.times.push(t);
-        cols.steps.push(sim.step_count() as i64);
-
-        cols.footprint.push(p);
-        cols.heading_vectors.push([(0.3 * c) as f32, (0.3 * s) as f32]);
-        cols.heading_origins.push(p);
-
-        // Sonar cones clipped at their readings.
-        let sonar = sim.sensors().sonar;
-        let half = (CONE_DEG / 2.0).to_radians();
-        for (a, d) in ANGLES_DEG.iter().zip(sonar) {
-            let axis = robot.heading + a.to_radians();
-            let o =
-                [robot.position.x + RING_RADIUS * axis.cos(), robot.position.y + RING_RADIUS * axis.sin()];
-            let mut pts = vec![[o[0] as f32, o[1] as f32]];
-            for k in 0..=2 {
-                let b = axis - half + half * k as f64;
-                pts.push([(o[0] + d * b.cos()) as f32, (o[1] + d * b.sin()) as f32]);
-            }
-            pts.push(pts[0]);
-            cols.sonar.push(pts);
-            cols.sonar_colors.push(if d < MAX_RANGE {
-                Color::from_rgb(240, 150, 0)
-            } else {
-                Color::from_rgb(80, 80, 80)
-            });
-        }
-
+        let b = &mut self.batch;
+        b.times.push(t);
+        b.steps.push(sim.step_count() as i64);
+        b.poses.push([robot.position.x, robot.position.y, robot.heading]);
+        b.sonar.push(sim.sensors().sonar);
         let target = sim.target_position();
-        cols.target.push(xy(target));
-        let world = sim.world();
-        cols.movers_per_row = world.movers.len();
-        for (m, at) in world.movers.iter().zip(sim.mover_positions()) {
-            cols.movers.push(m.shape.outline(at).points.into_iter().map(xy).collect());
-        }
+        b.targets.push(xy(target));
+        b.mover_count = sim.world().movers.len();
+        b.movers.extend(sim.mover_positions().map(|at| [at.x as f32, at.y as f32, 0.0]));
 
         let cmd = *ctx.command;
         let odo = sim.sensors().odometry;
@@ -287,110 +317,219 @@ impl RerunLogger {
             ("plots/wheel_speed/left_measured", odo.left),
             ("plots/wheel_speed/right_measured", odo.right),
         ] {
-            cols.push_series(format!("{}{name}", self.prefix), t, v);
+            b.push_series(name, t, v);
         }
         for (name, v) in ctx.telemetry.scalars() {
-            cols.push_series(format!("{}plots/{name}", self.prefix), t, v);
+            b.push_series(name, t, v);
         }
+        match ctx.telemetry.array("rules/strength") {
+            // f32 is plenty for a bar chart and halves the data.
+            Some(q) if b.rules == 0 || q.len() == b.rules => {
+                b.rules = q.len();
+                b.strengths.extend(q.iter().map(|&v| v as f32));
+            }
+            // A controller without strengths (not the Navigator), or a changing rule count:
+            // the chart is left out of this batch.
+            _ => b.rules = usize::MAX,
+        }
+        self.full_path.push(xy(robot.position));
+        if b.len() >= FLUSH_EVERY {
+            self.hand_over();
+        }
+    }
+}
 
-        cols.strengths.push(ctx.telemetry.array("rules/strength").map(<[f64]>::to_vec).unwrap_or_default());
+/// The re-sent strips of one trail piece: (piece number, sample indices, robot strips, target
+/// strips).
+type TrailRows = (usize, Vec<usize>, Vec<Vec<[f32; 2]>>, Vec<Vec<[f32; 2]>>);
 
-        self.rec.set_duration_secs("sim_time", t);
-        self.rec.set_time_sequence("step", sim.step_count() as i64);
+/// The encoder thread's side: turns batches into geometry and columns.
+struct Encoder {
+    rec: RecordingStream,
+    prefix: String,
+    /// Per sonar, the robot-frame unit vectors of its cone's right edge, axis and left edge.
+    cone_directions: [[[f64; 2]; 3]; COUNT],
+    robot_trail: Vec<[f32; 2]>,
+    target_trail: Vec<[f32; 2]>,
+    trail_pieces: usize,
+}
 
-        // Trails: the current piece grows; finished pieces stay as they were last logged.
-        self.robot_trail.push(p);
-        self.target_trail.push(xy(target));
-        self.full_path.push(p);
-        let piece = self.trail_pieces;
-        let full = self.robot_trail.len() > TRAIL_PIECE;
-        if full || self.robot_trail.len() % TRAIL_EVERY == 1 {
-            self.rec.log(
-                self.path(&format!("world/map/robot/trail/{piece:03}")),
-                &rerun::LineStrips2D::new([self.robot_trail.clone()]).with_colors([robot_color()]),
-            )?;
-            self.rec.log(
-                self.path(&format!("world/map/target/trail/{piece:03}")),
-                &rerun::LineStrips2D::new([self.target_trail.clone()])
-                    .with_colors([target_color()])
-                    .with_radii([0.01]),
-            )?;
+impl Encoder {
+    fn new(rec: RecordingStream, prefix: String) -> Self {
+        let half = CONE_DEG / 2.0;
+        let cone_directions = ANGLES_DEG.map(|a| {
+            [-half, 0.0, half].map(|off| {
+                let (s, c) = (a + off).to_radians().sin_cos();
+                [c, s]
+            })
+        });
+        Encoder {
+            rec,
+            prefix,
+            cone_directions,
+            robot_trail: Vec::new(),
+            target_trail: Vec::new(),
+            trail_pieces: 0,
         }
-        if full {
-            // Start the next piece where this one ends, so the trail has no gaps.
-            self.robot_trail = vec![p];
-            self.target_trail = vec![xy(target)];
-            self.trail_pieces += 1;
-        }
-        if self.columns.times.len() >= FLUSH_EVERY {
-            self.flush_columns()?;
-        }
-        Ok(())
     }
 
-    /// Sends the buffered periods as columns.
-    fn flush_columns(&mut self) -> Result<(), RerunError> {
-        let cols = std::mem::take(&mut self.columns);
-        let n = cols.times.len();
-        if n == 0 {
-            return Ok(());
-        }
-        let index = || {
+    fn path(&self, p: &str) -> String {
+        prefixed(&self.prefix, p)
+    }
+
+    fn send(&mut self, b: Batch) -> Result<(), RerunError> {
+        let n = b.len();
+        let index = |rows: &[usize]| {
             [
-                rerun::TimeColumn::new_duration_secs("sim_time", cols.times.iter().copied()),
-                rerun::TimeColumn::new_sequence("step", cols.steps.iter().copied()),
+                rerun::TimeColumn::new_duration_secs("sim_time", rows.iter().map(|&i| b.times[i])),
+                rerun::TimeColumn::new_sequence("step", rows.iter().map(|&i| b.steps[i])),
             ]
         };
-        let ones = std::iter::repeat_n(1, n);
+        let all: Vec<usize> = (0..n).collect();
+        let ones = || std::iter::repeat_n(1, n);
+
+        let centres: Vec<[f32; 2]> = b.poses.iter().map(|p| [p[0] as f32, p[1] as f32]).collect();
+        let headings: Vec<[f32; 2]> =
+            b.poses.iter().map(|p| [(0.3 * p[2].cos()) as f32, (0.3 * p[2].sin()) as f32]).collect();
         self.rec.send_columns(
             self.path("world/map/robot/footprint"),
-            index(),
-            rerun::Ellipses2D::update_fields().with_centers(cols.footprint).columns(ones.clone())?,
+            index(&all),
+            rerun::Ellipses2D::update_fields().with_centers(centres.clone()).columns(ones())?,
         )?;
         self.rec.send_columns(
             self.path("world/map/robot/heading"),
-            index(),
+            index(&all),
             rerun::Arrows2D::update_fields()
-                .with_vectors(cols.heading_vectors)
-                .with_origins(cols.heading_origins)
-                .columns(ones.clone())?,
+                .with_vectors(headings)
+                .with_origins(centres.clone())
+                .columns(ones())?,
         )?;
+
+        // Sonar cones clipped at their readings: fixed robot-frame directions, rotated by the
+        // heading.
+        let mut strips = Vec::with_capacity(n * COUNT);
+        let mut colors = Vec::with_capacity(n * COUNT);
+        for (pose, readings) in b.poses.iter().zip(&b.sonar) {
+            let (s, c) = pose[2].sin_cos();
+            let rotate = |[x, y]: [f64; 2]| [c * x - s * y, s * x + c * y];
+            for (dirs, &d) in self.cone_directions.iter().zip(readings) {
+                let axis = rotate(dirs[1]);
+                let o = [pose[0] + RING_RADIUS * axis[0], pose[1] + RING_RADIUS * axis[1]];
+                let apex = [o[0] as f32, o[1] as f32];
+                let mut pts = Vec::with_capacity(5);
+                pts.push(apex);
+                for &dir in dirs {
+                    let [x, y] = rotate(dir);
+                    pts.push([(o[0] + d * x) as f32, (o[1] + d * y) as f32]);
+                }
+                pts.push(apex);
+                strips.push(pts);
+                colors.push(if d < MAX_RANGE {
+                    Color::from_rgb(240, 150, 0)
+                } else {
+                    Color::from_rgb(80, 80, 80)
+                });
+            }
+        }
         self.rec.send_columns(
             self.path("world/map/robot/sonar"),
-            index(),
+            index(&all),
             rerun::LineStrips2D::update_fields()
-                .with_strips(cols.sonar)
-                .with_colors(cols.sonar_colors)
-                .columns(std::iter::repeat_n(ANGLES_DEG.len(), n))?,
+                .with_strips(strips)
+                .with_colors(colors)
+                .columns(std::iter::repeat_n(COUNT, n))?,
         )?;
         self.rec.send_columns(
             self.path("world/map/target"),
-            index(),
-            rerun::Points2D::update_fields().with_positions(cols.target).columns(ones.clone())?,
+            index(&all),
+            rerun::Points2D::update_fields().with_positions(b.targets.clone()).columns(ones())?,
         )?;
-        if cols.movers_per_row > 0 {
+        for i in 0..b.mover_count {
+            let translations = b.movers.iter().skip(i).step_by(b.mover_count).copied();
             self.rec.send_columns(
-                self.path("world/map/movers"),
-                index(),
-                rerun::LineStrips2D::update_fields()
-                    .with_strips(cols.movers)
-                    .columns(std::iter::repeat_n(cols.movers_per_row, n))?,
+                self.path(&format!("world/map/movers/{i}")),
+                index(&all),
+                rerun::Transform3D::update_fields().with_many_translation(translations).columns(ones())?,
             )?;
         }
-        if cols.strengths.iter().all(|q| !q.is_empty()) {
+        if b.rules > 0 && b.rules != usize::MAX {
             let tensors: Vec<rerun::components::TensorData> =
-                cols.strengths.into_iter().map(Into::into).collect();
+                b.strengths.chunks(b.rules).map(|q| q.to_vec().into()).collect();
             self.rec.send_columns(
                 self.path("rules/strength"),
-                index(),
-                rerun::BarChart::update_fields().with_many_values(tensors).columns(ones.clone())?,
+                index(&all),
+                rerun::BarChart::update_fields().with_many_values(tensors).columns(ones())?,
             )?;
         }
-        for (name, times, values) in cols.series {
+        for (name, times, values) in b.series {
+            // Telemetry names ("inputs/d_left") go under plots/; ours already start with it.
+            let path = if name.starts_with("plots/") {
+                self.path(name)
+            } else {
+                self.path(&format!("plots/{name}"))
+            };
             self.rec.send_columns(
-                name,
+                path,
                 [rerun::TimeColumn::new_duration_secs("sim_time", times)],
                 rerun::Scalars::new(values).columns_of_unit_batches()?,
+            )?;
+        }
+        self.send_trails(&b.times, &b.steps, &centres, &b.targets)
+    }
+
+    /// The trails: the current piece grows and is re-sent every [`TRAIL_EVERY`] samples; a full
+    /// piece stays as it was last sent and the next one starts where it ends.
+    fn send_trails(
+        &mut self,
+        times: &[f64],
+        steps: &[i64],
+        robot: &[[f32; 2]],
+        target: &[[f32; 2]],
+    ) -> Result<(), RerunError> {
+        let mut rows: Vec<TrailRows> = Vec::new();
+        for i in 0..times.len() {
+            self.robot_trail.push(robot[i]);
+            self.target_trail.push(target[i]);
+            let full = self.robot_trail.len() > TRAIL_PIECE;
+            if full || self.robot_trail.len() % TRAIL_EVERY == 1 {
+                if rows.last().is_none_or(|r| r.0 != self.trail_pieces) {
+                    rows.push((self.trail_pieces, Vec::new(), Vec::new(), Vec::new()));
+                }
+                let row = rows.last_mut().expect("just pushed");
+                row.1.push(i);
+                row.2.push(self.robot_trail.clone());
+                row.3.push(self.target_trail.clone());
+            }
+            if full {
+                self.robot_trail = vec![robot[i]];
+                self.target_trail = vec![target[i]];
+                self.trail_pieces += 1;
+            }
+        }
+        for (piece, at, robot_strips, target_strips) in rows {
+            let index = || {
+                [
+                    rerun::TimeColumn::new_duration_secs("sim_time", at.iter().map(|&i| times[i])),
+                    rerun::TimeColumn::new_sequence("step", at.iter().map(|&i| steps[i])),
+                ]
+            };
+            // One strip per row, so one colour (and radius) per row.
+            let rows = at.len();
+            let ones = std::iter::repeat_n(1, rows);
+            self.rec.send_columns(
+                self.path(&format!("world/map/robot/trail/{piece:03}")),
+                index(),
+                rerun::LineStrips2D::new(robot_strips)
+                    .with_colors(vec![robot_color(); rows])
+                    .columns(ones.clone())?,
+            )?;
+            self.rec.send_columns(
+                self.path(&format!("world/map/target/trail/{piece:03}")),
+                index(),
+                rerun::LineStrips2D::new(target_strips)
+                    .with_colors(vec![target_color(); rows])
+                    .with_radii(vec![0.01; rows])
+                    .columns(ones)?,
             )?;
         }
         Ok(())
@@ -404,12 +543,11 @@ impl Plugin for RerunLogger {
     }
 
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let r = self.log_period(ctx);
-        self.keep(r);
+        self.record_period(ctx);
     }
 
     fn on_finish(&mut self, sim: &Simulation, outcome: &Outcome) {
-        let r = self.flush_columns();
+        let r = self.stop_encoder();
         self.keep(r);
         self.rec.set_duration_secs("sim_time", sim.time());
         self.full_path.push(xy(sim.robot().position));

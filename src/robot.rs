@@ -16,7 +16,9 @@ pub mod sonar {
     /// Radius of the ring the sensors sit on, m.
     pub const RING_RADIUS: f64 = 0.1;
     /// Sensor directions from the heading, degrees counter-clockwise (index 0 is the rightmost).
-    pub const ANGLES_DEG: [f64; 9] = [-80.0, -60.0, -40.0, -20.0, 0.0, 20.0, 40.0, 60.0, 80.0];
+    pub const ANGLES_DEG: [f64; COUNT] = [-80.0, -60.0, -40.0, -20.0, 0.0, 20.0, 40.0, 60.0, 80.0];
+    /// Number of sonars.
+    pub const COUNT: usize = 9;
     /// Full radiation cone, degrees.
     pub const CONE_DEG: f64 = 25.0;
     /// Shortest distance a sonar measures, m.

@@ -47,7 +47,8 @@ fn a_recording_reads_back_with_every_entity_and_sample() {
         "/world/map/robot/heading",
         "/world/map/robot/sonar",
         "/world/map/target",
-        "/world/map/movers",
+        "/world/map/movers/0",
+        "/world/map/movers/2",
         "/plots/wheel_speed/left_cmd",
         "/plots/wheel_speed/right_measured",
         "/plots/accel/left",
@@ -62,9 +63,13 @@ fn a_recording_reads_back_with_every_entity_and_sample() {
     // The trail's first piece is re-logged every few periods, not every period.
     let trail = rows["/world/map/robot/trail/000"];
     assert!(periods < TRAIL_PIECE && trail == periods.div_ceil(rerun_log::TRAIL_EVERY), "{trail}");
-    for entity in
-        ["/world/map/obstacles", "/world/map/robot/path", "/world/map", "/plots/wheel_speed/left_cmd"]
-    {
+    for entity in [
+        "/world/map/obstacles",
+        "/world/map/movers/1",
+        "/world/map/robot/path",
+        "/world/map",
+        "/plots/wheel_speed/left_cmd",
+    ] {
         assert!(statics.contains_key(entity), "static {entity} missing: {statics:?}");
     }
 }

@@ -59,6 +59,7 @@ pub(crate) struct MetricsRecorder {
     pub longest_no_progress: f64,
     pub contacts: Vec<Contact>,
     last_position: Point,
+    last_clearance: f64,
 }
 
 /// Improvement of the best distance to the target that counts as progress, m.
@@ -74,13 +75,20 @@ impl MetricsRecorder {
             longest_no_progress: 0.0,
             contacts: Vec::new(),
             last_position: start,
+            last_clearance: clearance,
         }
+    }
+
+    /// The clearance of the latest step (where to look first in the next one).
+    pub fn last_clearance(&self) -> f64 {
+        self.last_clearance
     }
 
     pub fn update(&mut self, time: f64, position: Point, target_distance: f64, clearance: f64) {
         self.path_length += self.last_position.distance(position);
         self.last_position = position;
         self.min_clearance = self.min_clearance.min(clearance);
+        self.last_clearance = clearance;
         if target_distance < self.best_distance - PROGRESS_EPSILON {
             self.best_distance = target_distance;
             self.last_progress_time = time;

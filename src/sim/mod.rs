@@ -375,15 +375,33 @@ impl Simulation {
     /// overlapping). Looks as far as the sonar range around the robot, and reports infinity when
     /// nothing is that close.
     pub fn clearance(&self) -> f64 {
+        self.clearance_near(sonar::MAX_RANGE)
+    }
+
+    /// The clearance, looking first only as far as `guess` (a clearance expected nearby, e.g.
+    /// last step's): exact all the same, and much cheaper among many obstacles.
+    fn clearance_near(&self, guess: f64) -> f64 {
+        let full = sonar::MAX_RANGE + ROBOT_RADIUS;
+        let reach = (guess + ROBOT_RADIUS + 0.05).clamp(ROBOT_RADIUS, full);
+        let nearest = self.nearest_within(reach);
+        // Anything within `reach` of the centre overlaps the query box, so a nearest one found
+        // within `reach` is the nearest of all; otherwise look as far as the sonars do.
+        let nearest = if nearest <= reach || reach >= full { nearest } else { self.nearest_within(full) };
+        nearest - ROBOT_RADIUS
+    }
+
+    /// Distance from the robot's centre to the nearest obstacle or mover whose bounding box
+    /// overlaps the square of half-side `reach` around it (infinity if none).
+    fn nearest_within(&self, reach: f64) -> f64 {
         let c = self.physics.bodies[self.chassis].translation();
-        let reach = (sonar::MAX_RANGE + ROBOT_RADIUS) as Real;
-        let aabb = Aabb::new(c - Vector::splat(reach), c + Vector::splat(reach));
+        let r = reach as Real;
+        let aabb = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
         let mut nearest = f64::INFINITY;
         self.for_each_visible(aabb, |co| {
             let d = co.shape().distance_to_point(co.position(), c, true) as f64;
             nearest = nearest.min(d);
         });
-        nearest - ROBOT_RADIUS
+        nearest
     }
 
     fn time_limit(&self) -> f64 {
@@ -435,7 +453,7 @@ impl Simulation {
 
         let r = self.robot();
         let distance = self.target_position().distance(r.position);
-        let clearance = self.clearance();
+        let clearance = self.clearance_near(self.metrics.last_clearance());
         self.metrics.update(self.time, r.position, distance, clearance);
         for p in plugins.iter_mut() {
             p.on_step(self);

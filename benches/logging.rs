@@ -1,0 +1,89 @@
+//! The cost of recording a run to an `.rrd` file, against the same run unlogged.
+//!
+//! `cargo bench --bench logging`. Each round runs the episode unlogged and recorded, in
+//! alternating order, so both see the same machine; the overhead is the median of the per-round
+//! ratios (machine noise moves both runs of a round together, unlike separate criterion groups
+//! measured a minute apart). Episodes: the README's main job (the Fig 14 run to the target,
+//! 240 s simulated) and 30 s of the moving-obstacle world. `open_close` is the fixed cost of one
+//! recording (stream, blueprint, file, final flush) with nothing logged in it.
+
+use std::time::{Duration, Instant};
+
+use neurofuzzy_nav::fuzzy::Controller;
+use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::rerun_log::{self, RerunLogger};
+use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::world::World;
+
+const ROUNDS: usize = 21;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; `cargo test --benches` would pass nothing and run it once.
+    let rounds = if std::env::args().any(|a| a == "--bench") { ROUNDS } else { 1 };
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("bench.rrd");
+    println!(
+        "{:<24} {:>12} {:>12} {:>9} (median of {rounds} rounds)",
+        "episode", "unlogged", "rrd file", "ratio"
+    );
+    for (name, file, time_limit) in [
+        ("target_line (full)", "target_line.ron", None),
+        ("moving_obstacles 30 s", "moving_obstacles.ron", Some(30.0)),
+    ] {
+        let world = World::load(format!("{}/worlds/{file}", env!("CARGO_MANIFEST_DIR")).as_ref()).unwrap();
+        let config = SimConfig { time_limit, ..SimConfig::default() };
+        let unlogged = || {
+            let t = Instant::now();
+            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+            std::hint::black_box(
+                Simulation::new(&world, config.clone()).unwrap().run(&mut [&mut nav as &mut dyn Plugin]),
+            );
+            t.elapsed()
+        };
+        let logged = || {
+            let t = Instant::now();
+            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+            let mut log = RerunLogger::new(rerun_log::save_to(&rrd, "bench").unwrap());
+            Simulation::new(&world, config.clone())
+                .unwrap()
+                .run(&mut [&mut nav as &mut dyn Plugin, &mut log]);
+            log.finish().unwrap();
+            t.elapsed()
+        };
+        unlogged();
+        logged();
+        let (mut a, mut b, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+        for round in 0..rounds {
+            let (u, l) = if round % 2 == 0 {
+                let u = unlogged();
+                (u, logged())
+            } else {
+                let l = logged();
+                (unlogged(), l)
+            };
+            a.push(ms(u));
+            b.push(ms(l));
+            ratio.push(ms(l) / ms(u));
+        }
+        println!("{name:<24} {:>9.2} ms {:>9.2} ms {:>8.3}×", median(a), median(b), median(ratio));
+    }
+    let open_close: Vec<f64> = (0..rounds)
+        .map(|_| {
+            let t = Instant::now();
+            let rec = rerun_log::save_to(&rrd, "bench").unwrap();
+            rec.flush_blocking().unwrap();
+            drop(rec);
+            ms(t.elapsed())
+        })
+        .collect();
+    println!("{:<24} {:>9.2} ms", "open_close (fixed)", median(open_close));
+}
