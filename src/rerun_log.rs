@@ -65,6 +65,38 @@ pub fn blueprint() -> Blueprint {
     )
 }
 
+/// The dashboard of a training recording: the demonstration run beside the criterion's curve.
+pub fn training_blueprint() -> Blueprint {
+    Blueprint::new(
+        Horizontal::new([
+            Spatial2DView::new("Demonstration").with_origin("world").into(),
+            Vertical::new([
+                BarChartView::new("Training: mean E per sample ((cm/s²)²), epoch 0 = before")
+                    .with_origin("training/error_per_epoch")
+                    .into(),
+                TimeSeriesView::new("Desired accelerations ŷ (m/s²)").with_origin("plots/accel").into(),
+                TimeSeriesView::new("Wheel speeds (m/s)").with_origin("plots/wheel_speed").into(),
+            ])
+            .into(),
+        ])
+        .with_column_shares([0.55, 0.45]),
+    )
+}
+
+/// Logs a training run's error curve (`errors[0]` before training, then one per epoch): as a
+/// static bar chart `training/error_per_epoch` (visible whatever the timeline) and as scalars
+/// `training_curve/error` on an `epoch` sequence.
+pub fn log_training_errors(rec: &RecordingStream, errors: &[f64]) -> Result<(), RerunError> {
+    rec.log_static("training/error_per_epoch", &rerun::BarChart::new(errors.to_vec()))?;
+    rec.log_static("training_curve/error", &rerun::SeriesLines::new().with_names(["mean E"]))?;
+    rec.send_columns(
+        "training_curve/error",
+        [rerun::TimeColumn::new_sequence("epoch", 0..errors.len() as i64)],
+        rerun::Scalars::new(errors.iter().copied()).columns_of_unit_batches()?,
+    )?;
+    Ok(())
+}
+
 /// Opens a recording saved to an `.rrd` file, with the dashboard blueprint.
 pub fn save_to(path: &Path, app_id: &'static str) -> Result<RecordingStream, RerunError> {
     RecordingStreamBuilder::new(app_id).with_blueprint(blueprint()).save(path)

@@ -66,3 +66,56 @@ fn export_fll_writes_the_engine_in_paper_units() {
     assert!(out.contains("term: LEFT Ramp 0.0 -45.0"));
     assert_eq!(out.matches("  rule: ").count(), 38);
 }
+
+#[test]
+fn train_and_prune_write_files_that_load_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/training.ron");
+    let (demo, tuned) = (dir.path().join("demo.csv"), dir.path().join("tuned.ron"));
+    let (ok, out, err) = nfnav(
+        &[
+            "train",
+            world,
+            "--epochs",
+            "2",
+            "--save-data",
+            demo.to_str().unwrap(),
+            "-o",
+            tuned.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    assert!(out.contains("epoch   2  mean E") && out.contains("eq 20"), "{out}");
+    let trained = neurofuzzy_nav::fuzzy::Params::load(&tuned).unwrap();
+    assert_ne!(trained, neurofuzzy_nav::fuzzy::Params::paper_initial());
+    // Training again from the saved demonstration gives the same parameters, bit for bit.
+    let again = dir.path().join("again.ron");
+    let (ok, _, err) = nfnav(
+        &["train", "--data", demo.to_str().unwrap(), "--epochs", "2", "-o", again.to_str().unwrap()],
+        "",
+    );
+    assert!(ok, "{err}");
+    assert_eq!(neurofuzzy_nav::fuzzy::Params::load(&again).unwrap(), trained);
+
+    let rules = dir.path().join("rules.ron");
+    let (ok, out, err) = nfnav(&["prune", "--delta", "0.6", "-o", rules.to_str().unwrap()], "");
+    assert!(ok, "{err}");
+    let kept = neurofuzzy_nav::fuzzy::RuleBase::load(&rules).unwrap();
+    assert!(out.contains(&format!("{} of 48 rules kept", kept.len())), "{out}");
+    let (ok, out, _) = nfnav(&["prune", "--table"], "");
+    assert!(ok && out.contains("Table III") && out.contains("0.005     48               38"), "{out}");
+
+    // A damaged dataset is reported with its file and line.
+    let bad = dir.path().join("bad.csv");
+    let text = std::fs::read_to_string(&demo).unwrap();
+    let mut lines: Vec<String> = text.lines().take(4).map(String::from).collect();
+    lines[3] = {
+        let mut cols: Vec<&str> = lines[3].split(',').collect();
+        cols[4] = "near";
+        cols.join(",")
+    };
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    let (ok, _, err) = nfnav(&["train", "--data", bad.to_str().unwrap(), "-o", tuned.to_str().unwrap()], "");
+    assert!(!ok && err.contains("bad.csv:4") && err.contains("d_left_m"), "{err}");
+}

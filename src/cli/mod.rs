@@ -6,7 +6,9 @@ mod choice;
 mod export_fll;
 mod infer;
 mod plot;
+mod prune;
 mod run;
+mod train;
 
 use std::process::ExitCode;
 
@@ -40,6 +42,12 @@ enum Command {
     /// Read CSV rows `d_left,d_front,d_right,theta,speed` (m, m, m, rad CCW, m/s) on stdin and
     /// print `a_left,a_right` (m/s²) per row.
     Infer(infer::Args),
+    /// Demonstrate a world's expert path, tune the 21 membership centres by LMS (eqs 8–13) and
+    /// write the parameters.
+    Train(train::Args),
+    /// Suppress redundant rules: Fig 6 on the weight vectors, or by their effect on recorded
+    /// inputs; `--table` compares with Table III.
+    Prune(prune::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -50,6 +58,8 @@ pub fn main() -> ExitCode {
         Command::Infer(args) => infer::run(args),
         Command::Run(args) => run::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Train(args) => train::run(args),
+        Command::Prune(args) => prune::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,10 +1,13 @@
 //! Navigation: the neurofuzzy controller driving the simulated robot, with the paper's state
-//! memory strategy and a choice of how accelerations become wheel speeds.
+//! memory strategy and a choice of how accelerations become wheel speeds; and the supervisor
+//! that demonstrates a path for training.
 
 pub mod memory;
 pub mod navigator;
+pub mod supervisor;
 pub mod wheel_model;
 
 pub use memory::{MemoryConfig, MemoryDecision, MemoryState, StateMemory};
-pub use navigator::{Navigator, NavigatorConfig, NavigatorStep};
+pub use navigator::{InputRecorder, Navigator, NavigatorConfig, NavigatorStep, raw_inputs, record_inputs};
+pub use supervisor::{DemonstrationError, Supervisor, SupervisorConfig, demonstrate};
 pub use wheel_model::WheelSpeedModel;

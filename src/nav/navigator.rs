@@ -2,8 +2,10 @@
 //! odometer in; wheel-speed commands out.
 
 use crate::fuzzy::{Accelerations, Controller, Inputs};
+use crate::learn::{Dataset, Sample};
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::sim::{ControlContext, Plugin};
+use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation};
+use crate::world::World;
 
 use super::memory::{MemoryConfig, MemoryState, StateMemory};
 use super::wheel_model::WheelSpeedModel;
@@ -38,6 +40,18 @@ pub struct NavigatorStep {
     pub state: MemoryState,
     pub d_m: f64,
     pub d_c: f64,
+}
+
+/// The controller's inputs straight from the sensors: the three sonar-group distances, the
+/// target's bearing and the odometer's speed (what the navigator uses in memory state 0).
+pub fn raw_inputs(s: &Sensors) -> Inputs {
+    Inputs {
+        d_left: s.groups.left,
+        d_front: s.groups.front,
+        d_right: s.groups.right,
+        target_bearing: s.target.bearing,
+        speed: s.odometry.speed(),
+    }
 }
 
 /// The controller plugin.
@@ -89,13 +103,7 @@ impl Plugin for Navigator {
             }
             None => (MemoryState::Normal, s.target.bearing, f64::NAN),
         };
-        let inputs = Inputs {
-            d_left: s.groups.left,
-            d_front: s.groups.front,
-            d_right: s.groups.right,
-            target_bearing: bearing,
-            speed: s.odometry.speed(),
-        };
+        let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
         let dt = ctx.sim.steps_per_control() as f64 * ctx.sim.config().physics_dt;
         *ctx.command =
@@ -116,4 +124,49 @@ impl Plugin for Navigator {
         t.set("memory/d_c", s.target.distance);
         t.set_array("rules/strength", &self.strengths);
     }
+}
+
+/// Records what a controller plugin published this period (`inputs/*` and `accel/*`, as the
+/// [`Navigator`] and the supervisor do) as a [`Dataset`]: attach it after that plugin. With the
+/// navigator, the desired outputs are the controller's own.
+#[derive(Clone, Debug, Default)]
+pub struct InputRecorder {
+    pub data: Dataset,
+}
+
+impl Plugin for InputRecorder {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        let t = &*ctx.telemetry;
+        let get = |name: &str| t.get(name).unwrap_or(f64::NAN);
+        let inputs = Inputs {
+            d_left: get("inputs/d_left"),
+            d_front: get("inputs/d_front"),
+            d_right: get("inputs/d_right"),
+            target_bearing: get("inputs/target_bearing"),
+            speed: get("inputs/speed"),
+        };
+        if inputs.to_paper().iter().any(|v| v.is_nan()) {
+            return;
+        }
+        let robot = ctx.sim.robot();
+        self.data.samples.push(Sample {
+            time: ctx.sim.time(),
+            position: robot.position,
+            heading: robot.heading,
+            inputs,
+            desired: Accelerations { left: get("accel/left"), right: get("accel/right") },
+        });
+    }
+}
+
+/// The inputs `navigator` meets driving through `world` (one episode), as a dataset for
+/// [`crate::learn::prune::prune_behavioural`].
+pub fn record_inputs(
+    world: &World,
+    navigator: &mut Navigator,
+    sim: SimConfig,
+) -> Result<(Dataset, Outcome), SimError> {
+    let mut recorder = InputRecorder::default();
+    let outcome = Simulation::new(world, sim)?.run(&mut [navigator as &mut dyn Plugin, &mut recorder]);
+    Ok((recorder.data, outcome))
 }

@@ -55,6 +55,28 @@ impl WheelSpeedModel {
         WheelCommand { left: bound(l), right: bound(r) }
     }
 
+    /// The accelerations that, given the same previous command and odometry, make
+    /// [`WheelSpeedModel::command`] ask for `wanted` (before its bounds): how a demonstrated
+    /// wheel-speed command becomes the desired outputs `ŷ` for training.
+    pub fn accelerations_for(
+        &self,
+        wanted: WheelCommand,
+        previous: WheelCommand,
+        odometry: Odometry,
+        dt: f64,
+    ) -> Accelerations {
+        match *self {
+            WheelSpeedModel::Integrate => Accelerations {
+                left: (wanted.left - previous.left) / dt,
+                right: (wanted.right - previous.right) / dt,
+            },
+            WheelSpeedModel::RelativeToCommonSpeed { gain } => {
+                let rs = odometry.speed();
+                Accelerations { left: (wanted.left - rs) / gain, right: (wanted.right - rs) / gain }
+            }
+        }
+    }
+
     pub fn name(&self) -> String {
         match self {
             WheelSpeedModel::Integrate => "integrate".into(),
@@ -66,6 +88,21 @@ impl WheelSpeedModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn accelerations_for_inverts_command() {
+        let prev = WheelCommand { left: 0.05, right: 0.08 };
+        let odo = Odometry { left: 0.06, right: 0.07 };
+        let wanted = WheelCommand { left: 0.1, right: 0.02 };
+        for model in [WheelSpeedModel::Integrate, WheelSpeedModel::RelativeToCommonSpeed { gain: 0.7 }] {
+            let a = model.accelerations_for(wanted, prev, odo, 0.1);
+            let c = model.command(a, prev, odo, 0.1, -0.15);
+            assert!(
+                (c.left - wanted.left).abs() < 1e-12 && (c.right - wanted.right).abs() < 1e-12,
+                "{model:?}"
+            );
+        }
+    }
 
     #[test]
     fn both_models_bound_the_speeds() {

@@ -37,6 +37,14 @@ impl Recorder {
         self.samples.iter().map(|s| s.robot.position).collect()
     }
 
+    /// The robot's pose each control period (for [`crate::trajectory`]'s measures).
+    pub fn poses(&self) -> Vec<crate::trajectory::Pose> {
+        self.samples
+            .iter()
+            .map(|s| crate::trajectory::Pose { position: s.robot.position, heading: s.robot.heading })
+            .collect()
+    }
+
     /// Points where the sonars saw an obstacle (reading below the maximum range), world frame.
     pub fn echo_points(&self) -> Vec<Point> {
         use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
