@@ -69,15 +69,16 @@ pub fn run(args: Args) -> CliResult {
     };
     let data = match (&args.data, &args.world) {
         (Some(file), _) => Dataset::load(file)?,
-        (None, Some(world)) => {
-            let world = World::load(world)?;
+        (None, Some(file)) => {
+            let world = World::load(file)?;
             let mut logger = rec.clone().map(RerunLogger::new);
             let mut extra: Vec<&mut dyn Plugin> = Vec::new();
             if let Some(l) = logger.as_mut() {
                 extra.push(l);
             }
             let (data, outcome) =
-                demonstrate(&world, SupervisorConfig::default(), SimConfig::default(), &mut extra)?;
+                demonstrate(&world, SupervisorConfig::default(), SimConfig::default(), &mut extra)
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
             if let Some(l) = logger {
                 l.finish()?;
             }
