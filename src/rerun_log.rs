@@ -591,16 +591,7 @@ impl Plugin for RerunLogger {
                 &rerun::LineStrips2D::new([path]).with_colors([robot_color()]),
             )
             .and_then(|()| {
-                let verdict = format!(
-                    "{}: {} in {:.1} s, path {:.2} m, {} contacts, min clearance {:.3} m{}",
-                    outcome.world,
-                    if outcome.reached { "reached" } else { "not reached" },
-                    outcome.time_s,
-                    outcome.path_length_m,
-                    outcome.collisions,
-                    outcome.min_clearance_m,
-                    if outcome.dead_cycle { ", dead cycle" } else { "" }
-                );
+                let verdict = outcome.summary();
                 self.rec.log(self.path("outcome"), &rerun::TextLog::new(verdict))
             });
         self.keep(r);

@@ -45,15 +45,7 @@ pub fn run(args: Args) -> CliResult {
         Ok(())
     };
     draw().map_err(|e| format!("{}: cannot draw: {e}", args.output.display()))?;
-    println!(
-        "{}: {} in {:.1} s, path {:.2} m, {} contacts; picture written to {}",
-        outcome.world,
-        if outcome.reached { "reached" } else { "not reached" },
-        outcome.time_s,
-        outcome.path_length_m,
-        outcome.collisions,
-        args.output.display()
-    );
+    println!("{}; picture written to {}", outcome.summary(), args.output.display());
     Ok(())
 }
 

@@ -82,15 +82,7 @@ pub fn run(args: Args) -> CliResult {
             if let Some(l) = logger {
                 l.finish()?;
             }
-            println!(
-                "demonstration  {}: {} in {:.1} s, path {:.2} m, {} contacts, {} samples",
-                outcome.world,
-                if outcome.reached { "target reached" } else { "target NOT reached" },
-                outcome.time_s,
-                outcome.path_length_m,
-                outcome.collisions,
-                data.len()
-            );
+            println!("demonstration  {}, {} samples", outcome.summary(), data.len());
             data
         }
         (None, None) => unreachable!("clap requires WORLD or --data"),

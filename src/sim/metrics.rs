@@ -49,6 +49,23 @@ pub struct Outcome {
     pub longest_no_progress_s: f64,
 }
 
+impl Outcome {
+    /// One line for people: `world: reached in 238.4 s, path 22.04 m, 0 contacts, min clearance
+    /// 0.455 m` (and `, dead cycle` when trapped).
+    pub fn summary(&self) -> String {
+        format!(
+            "{}: {} in {:.1} s, path {:.2} m, {} contacts, min clearance {:.3} m{}",
+            self.world,
+            if self.reached { "reached" } else { "not reached" },
+            self.time_s,
+            self.path_length_m,
+            self.collisions,
+            self.min_clearance_m,
+            if self.dead_cycle { ", dead cycle" } else { "" }
+        )
+    }
+}
+
 /// Accumulates the metrics step by step.
 #[derive(Clone, Debug)]
 pub(crate) struct MetricsRecorder {
@@ -116,5 +133,35 @@ impl MetricsRecorder {
             dead_cycle: !reached && time - self.last_progress_time >= window,
             longest_no_progress_s: self.longest_no_progress,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_reads_as_one_line() {
+        let mut o = Outcome {
+            world: "u_trap".into(),
+            reached: false,
+            time_s: 900.0,
+            path_length_m: 10.844,
+            collisions: 0,
+            contacts: vec![],
+            min_clearance_m: 0.4904,
+            final_distance_m: 3.0,
+            dead_cycle: true,
+            longest_no_progress_s: 500.0,
+        };
+        assert_eq!(
+            o.summary(),
+            "u_trap: not reached in 900.0 s, path 10.84 m, 0 contacts, min clearance 0.490 m, dead cycle"
+        );
+        (o.reached, o.dead_cycle, o.time_s) = (true, false, 398.14);
+        assert_eq!(
+            o.summary(),
+            "u_trap: reached in 398.1 s, path 10.84 m, 0 contacts, min clearance 0.490 m"
+        );
     }
 }
