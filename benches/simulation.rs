@@ -4,13 +4,14 @@
 //!   step the sensors and the controller plugin), amortised per physics step;
 //! - `sonar_sweep/*`: one 9-sonar sweep;
 //!
-//! The logging overhead is measured by `benches/logging.rs`.
+//! The logging overhead is measured by `benches/logging.rs`; after criterion's groups this bench
+//! also measures the step's overhead in paired rounds (the reliable ratio on a noisy machine).
 //!
 //! Worlds: `dense` has 400 small obstacles in a 20 m × 20 m room; `small` is `u_trap.ron`.
 
 use std::hint::black_box;
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group};
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
@@ -86,5 +87,73 @@ fn bench(c: &mut Criterion) {
     }
 }
 
+/// The step's overhead over Rapier's in paired rounds, as `benches/logging.rs` does for logging:
+/// each round builds two identical simulations, warms both up the same way (deterministic, so
+/// their states are identical), then times 500 full steps on one and 500 bare Rapier steps on
+/// the other, in alternating order. Criterion's two groups above are measured a minute apart and
+/// this machine's speed drifts more than the difference.
+fn paired_step_overhead() {
+    const ROUNDS: usize = 21;
+    const STEPS: usize = 500;
+    println!("\npaired rounds (median of {ROUNDS}, {STEPS} steps each): full step / bare Rapier step");
+    for (name, world) in worlds() {
+        let warm = || {
+            let mut sim = Simulation::new(&world, endless()).unwrap();
+            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+            for _ in 0..100 {
+                sim.step(&mut [&mut nav as &mut dyn Plugin]);
+            }
+            (sim, nav)
+        };
+        let mut ratios = Vec::new();
+        let (mut full_us, mut bare_us) = (Vec::new(), Vec::new());
+        for round in 0..ROUNDS {
+            let ((mut a, mut nav), (mut b, _)) = (warm(), warm());
+            let mut time_full = || {
+                let t = std::time::Instant::now();
+                for _ in 0..STEPS {
+                    a.step(&mut [&mut nav as &mut dyn Plugin]);
+                }
+                t.elapsed().as_secs_f64() * 1e6 / STEPS as f64
+            };
+            let mut time_bare = || {
+                let t = std::time::Instant::now();
+                for _ in 0..STEPS {
+                    b.physics_mut().step();
+                }
+                t.elapsed().as_secs_f64() * 1e6 / STEPS as f64
+            };
+            let (f, r) = if round % 2 == 0 {
+                let f = time_full();
+                (f, time_bare())
+            } else {
+                let r = time_bare();
+                (time_full(), r)
+            };
+            full_us.push(f);
+            bare_us.push(r);
+            ratios.push(f / r);
+        }
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        println!(
+            "step/{name}: full {:.2} µs, bare {:.2} µs, ratio {:.3}×",
+            median(full_us),
+            median(bare_us),
+            median(ratios)
+        );
+    }
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    // `cargo bench` passes `--bench`; `cargo test --benches` runs each benchmark once, briefly.
+    if std::env::args().any(|a| a == "--bench") {
+        paired_step_overhead();
+    }
+}
