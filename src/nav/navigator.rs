@@ -4,7 +4,7 @@
 use crate::fuzzy::{Accelerations, Controller, Inputs};
 use crate::learn::{Dataset, Sample};
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation};
+use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation, Telemetry};
 use crate::world::World;
 
 use super::memory::{MemoryConfig, MemoryState, StateMemory};
@@ -105,25 +105,40 @@ impl Plugin for Navigator {
         };
         let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
-        let dt = ctx.sim.steps_per_control() as f64 * ctx.sim.config().physics_dt;
-        *ctx.command =
-            self.config.wheel_model.command(accel, *ctx.command, s.odometry, dt, self.config.min_wheel_speed);
+        *ctx.command = self.config.wheel_model.command(
+            accel,
+            *ctx.command,
+            s.odometry,
+            ctx.sim.control_dt(),
+            self.config.min_wheel_speed,
+        );
         self.state_periods[state.number() as usize] += 1;
         self.last = NavigatorStep { inputs, accel, state, d_m, d_c: s.target.distance };
 
         let t = &mut *ctx.telemetry;
-        t.set("inputs/d_left", inputs.d_left);
-        t.set("inputs/d_front", inputs.d_front);
-        t.set("inputs/d_right", inputs.d_right);
-        t.set("inputs/target_bearing", inputs.target_bearing);
-        t.set("inputs/speed", inputs.speed);
-        t.set("accel/left", accel.left);
-        t.set("accel/right", accel.right);
+        publish_io(t, &inputs, &accel);
         t.set("memory/state", state.number() as f64);
         t.set("memory/d_m", d_m);
         t.set("memory/d_c", s.target.distance);
         t.set_array("rules/strength", &self.strengths);
     }
+}
+
+/// Telemetry names of a controller's inputs and outputs: written by [`publish_io`], read back by
+/// [`InputRecorder`].
+const INPUT_CHANNELS: [&str; 5] =
+    ["inputs/d_left", "inputs/d_front", "inputs/d_right", "inputs/target_bearing", "inputs/speed"];
+const ACCEL_CHANNELS: [&str; 2] = ["accel/left", "accel/right"];
+
+/// Publishes a controller's inputs (SI) and accelerations as telemetry, for loggers and
+/// [`InputRecorder`].
+pub fn publish_io(t: &mut Telemetry, inputs: &Inputs, accel: &Accelerations) {
+    let values = [inputs.d_left, inputs.d_front, inputs.d_right, inputs.target_bearing, inputs.speed];
+    for (name, v) in INPUT_CHANNELS.into_iter().zip(values) {
+        t.set(name, v);
+    }
+    t.set(ACCEL_CHANNELS[0], accel.left);
+    t.set(ACCEL_CHANNELS[1], accel.right);
 }
 
 /// Records what a controller plugin published this period (`inputs/*` and `accel/*`, as the
@@ -138,23 +153,18 @@ impl Plugin for InputRecorder {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
         let t = &*ctx.telemetry;
         let get = |name: &str| t.get(name).unwrap_or(f64::NAN);
-        let inputs = Inputs {
-            d_left: get("inputs/d_left"),
-            d_front: get("inputs/d_front"),
-            d_right: get("inputs/d_right"),
-            target_bearing: get("inputs/target_bearing"),
-            speed: get("inputs/speed"),
-        };
-        if inputs.to_paper().iter().any(|v| v.is_nan()) {
+        let u = INPUT_CHANNELS.map(get);
+        if u.iter().any(|v| v.is_nan()) {
             return;
         }
+        let inputs = Inputs { d_left: u[0], d_front: u[1], d_right: u[2], target_bearing: u[3], speed: u[4] };
         let robot = ctx.sim.robot();
         self.data.samples.push(Sample {
             time: ctx.sim.time(),
             position: robot.position,
             heading: robot.heading,
             inputs,
-            desired: Accelerations { left: get("accel/left"), right: get("accel/right") },
+            desired: Accelerations { left: get(ACCEL_CHANNELS[0]), right: get(ACCEL_CHANNELS[1]) },
         });
     }
 }

@@ -8,7 +8,7 @@ use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
 use crate::sim::{ControlContext, Outcome, Plugin, SimConfig, SimError, Simulation, WheelCommand};
 use crate::world::{Point, World};
 
-use super::navigator::raw_inputs;
+use super::navigator::{publish_io, raw_inputs};
 use super::wheel_model::WheelSpeedModel;
 
 /// How the supervisor follows the path.
@@ -118,8 +118,8 @@ impl Plugin for Supervisor {
             left: (speed - half_difference).clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED),
             right: (speed + half_difference).clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED),
         };
-        let dt = sim.steps_per_control() as f64 * sim.config().physics_dt;
-        let desired = self.config.wheel_model.accelerations_for(wanted, *ctx.command, s.odometry, dt);
+        let desired =
+            self.config.wheel_model.accelerations_for(wanted, *ctx.command, s.odometry, sim.control_dt());
         let inputs: Inputs = raw_inputs(&s);
         self.data.samples.push(Sample {
             time: sim.time(),
@@ -130,14 +130,7 @@ impl Plugin for Supervisor {
         });
         *ctx.command = wanted;
 
-        let t = &mut *ctx.telemetry;
-        t.set("inputs/d_left", inputs.d_left);
-        t.set("inputs/d_front", inputs.d_front);
-        t.set("inputs/d_right", inputs.d_right);
-        t.set("inputs/target_bearing", inputs.target_bearing);
-        t.set("inputs/speed", inputs.speed);
-        t.set("accel/left", desired.left);
-        t.set("accel/right", desired.right);
+        publish_io(ctx.telemetry, &inputs, &desired);
     }
 }
 

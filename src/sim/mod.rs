@@ -267,6 +267,10 @@ impl Simulation {
     pub fn steps_per_control(&self) -> u64 {
         self.steps_per_control
     }
+    /// The actual control period, s: a whole number of physics steps.
+    pub fn control_dt(&self) -> f64 {
+        self.steps_per_control as f64 * self.config.physics_dt
+    }
     /// The sensor readings of the latest control period.
     pub fn sensors(&self) -> &Sensors {
         &self.sensors
