@@ -3,7 +3,7 @@
 
 use super::params::Params;
 use super::rules::RuleBase;
-use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS};
+use super::terms::INPUT_TERMS;
 use super::units::{Accelerations, Inputs, sanitize_paper};
 
 /// Every antecedent is one of 8 obstacle patterns (d_l, d_f, d_r) × 6 target/speed patterns
@@ -100,13 +100,7 @@ impl Controller {
     /// The 11 degrees of membership `p_ij` (eqs 1–3) of a paper-unit input, after sanitising.
     #[inline]
     pub fn fuzzify(&self, u: [f64; 5]) -> [f64; INPUT_TERMS] {
-        let u = sanitize_paper(u);
-        let (m, s) = (self.params.m(), self.params.sigma());
-        let mut p = [0.0; INPUT_TERMS];
-        for (j, t) in INPUT_TERM_TABLE.iter().enumerate() {
-            p[j] = t.shape.eval(u[t.input], m[j], s[j]);
-        }
-        p
+        self.params.memberships(sanitize_paper(u))
     }
 
     /// Wheel accelerations for SI inputs.

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::terms::{INPUT_TERMS, OUTPUT_TERMS};
+use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS, OUTPUT_TERMS};
 use crate::ron_file::{self, FileError, Finite, Positive};
 
 /// Why a parameter set is unusable.
@@ -116,6 +116,16 @@ impl Params {
         n[0].copy_from_slice(&z[INPUT_TERMS..INPUT_TERMS + OUTPUT_TERMS]);
         n[1].copy_from_slice(&z[INPUT_TERMS + OUTPUT_TERMS..]);
         Params::new(m, self.sigma, n)
+    }
+
+    /// The 11 degrees of membership `p_ij` (eqs 1–3) of a paper-unit input that is already
+    /// sanitised ([`super::units::sanitize_paper`]).
+    #[inline]
+    pub fn memberships(&self, u: [f64; 5]) -> [f64; INPUT_TERMS] {
+        std::array::from_fn(|j| {
+            let t = &INPUT_TERM_TABLE[j];
+            t.shape.eval(u[t.input], self.m[j], self.sigma[j])
+        })
     }
 
     /// Smallest and largest output centre over both wheels: every output lies in this range.

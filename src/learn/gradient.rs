@@ -69,12 +69,11 @@ pub struct SampleGradient {
 pub fn sample_gradient(params: &Params, rules: &RuleIndex, u: [f64; 5], desired: [f64; 2]) -> SampleGradient {
     let u = sanitize_paper(u);
     let (m, sigma, n) = (params.m(), params.sigma(), params.n());
-    let mut p = [0.0; INPUT_TERMS];
-    let mut slope = [0.0; INPUT_TERMS];
-    for (j, t) in INPUT_TERM_TABLE.iter().enumerate() {
-        p[j] = t.shape.eval(u[t.input], m[j], sigma[j]);
-        slope[j] = centre_slope(t.shape, u[t.input], m[j], sigma[j]);
-    }
+    let p = params.memberships(u);
+    let slope: [f64; INPUT_TERMS] = std::array::from_fn(|j| {
+        let t = &INPUT_TERM_TABLE[j];
+        centre_slope(t.shape, u[t.input], m[j], sigma[j])
+    });
     // Firing strengths, the term attaining each minimum, and the weighted sums.
     let k_rules = rules.terms.len();
     let mut q = Vec::with_capacity(k_rules);
