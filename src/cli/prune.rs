@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use neurofuzzy_nav::fuzzy::{Params, RuleBase};
 use neurofuzzy_nav::learn::Dataset;
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, record_inputs};
@@ -37,7 +38,7 @@ pub struct Args {
 pub fn run(args: Args) -> CliResult {
     let (params, rules) = (args.controller.params()?, args.controller.rules()?);
     if args.table {
-        print_table(&args.controller)?;
+        print_table(&params, &rules, &args.controller.params)?;
         return Ok(());
     }
     let delta = args.delta.expect("clap requires --delta without --table");
@@ -80,23 +81,21 @@ pub fn run(args: Args) -> CliResult {
     Ok(())
 }
 
-fn print_table(choice: &ControllerArgs) -> CliResult {
-    let (params, rules) = (choice.params()?, choice.rules()?);
+fn print_table(params: &Params, rules: &RuleBase, params_name: &str) -> CliResult {
     println!(
-        "Fig 6 with per-dimension min–max normalization ({} rules, --params {}):",
-        rules.len(),
-        choice.params
+        "Fig 6 with per-dimension min–max normalization ({} rules, --params {params_name}):",
+        rules.len()
     );
     println!("{:>8} {:>6} {:>16}", "δ", "ours", "Table III");
     for (delta, paper) in TABLE_III {
-        println!("{delta:>8} {:>6} {paper:>16}", prune::prune_fig6(&params, &rules, delta)?.len());
+        println!("{delta:>8} {:>6} {paper:>16}", prune::prune_fig6(params, rules, delta)?.len());
     }
     println!("smallest δ at which ours keeps at most as many rules as Table III:");
     for (_, paper) in TABLE_III.iter().filter(|(_, n)| *n < rules.len()) {
-        match prune::fig6_delta_for(&params, &rules, *paper) {
+        match prune::fig6_delta_for(params, rules, *paper) {
             Some(d) => println!(
                 "  ≤ {paper:>2} rules: δ = {d:.4} → {} rules",
-                prune::prune_fig6(&params, &rules, d)?.len()
+                prune::prune_fig6(params, rules, d)?.len()
             ),
             None => println!("  ≤ {paper:>2} rules: no δ"),
         }
