@@ -2,8 +2,7 @@
 //!
 //! `cargo bench --bench logging`. Each round runs the episode unlogged and recorded, in
 //! alternating order, so both see the same machine; the overhead is the median of the per-round
-//! ratios (machine noise moves both runs of a round together, unlike separate criterion groups
-//! measured a minute apart). Episodes: the README's main job (the Fig 14 run to the target,
+//! ratios ([`paired`]). Episodes: the README's main job (the Fig 14 run to the target,
 //! 240 s simulated) and 30 s of the moving-obstacle world. `open_close` is the fixed cost of one
 //! recording (stream, blueprint, file, final flush) with nothing logged in it.
 
@@ -15,12 +14,11 @@ use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
-const ROUNDS: usize = 21;
+mod paired;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+use paired::{median, paired};
+
+const ROUNDS: usize = 21;
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
@@ -61,20 +59,8 @@ fn main() {
         };
         unlogged();
         logged();
-        let (mut a, mut b, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
-        for round in 0..rounds {
-            let (u, l) = if round % 2 == 0 {
-                let u = unlogged();
-                (u, logged())
-            } else {
-                let l = logged();
-                (unlogged(), l)
-            };
-            a.push(ms(u));
-            b.push(ms(l));
-            ratio.push(ms(l) / ms(u));
-        }
-        println!("{name:<24} {:>9.2} ms {:>9.2} ms {:>8.3}×", median(a), median(b), median(ratio));
+        let p = paired(rounds, || (), |_| ms(logged()), |_| ms(unlogged()));
+        println!("{name:<24} {:>9.2} ms {:>9.2} ms {:>8.3}×", p.b, p.a, p.ratio);
     }
     let open_close: Vec<f64> = (0..rounds)
         .map(|_| {

@@ -16,6 +16,9 @@ use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Motion, Obstacle, Point, RobotStart, World};
+use paired::paired;
+
+mod paired;
 
 fn dense_world() -> World {
     // 20 × 20 grid of small discs and boxes, jittered deterministically, clear of the start.
@@ -87,11 +90,11 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-/// The step's overhead over Rapier's in paired rounds, as `benches/logging.rs` does for logging:
-/// each round builds two identical simulations, warms both up the same way (deterministic, so
-/// their states are identical), then times 500 full steps on one and 500 bare Rapier steps on
-/// the other, in alternating order. Criterion's two groups above are measured a minute apart and
-/// this machine's speed drifts more than the difference.
+/// The step's overhead over Rapier's in paired rounds ([`paired`]), as `benches/logging.rs` does
+/// for logging: each round builds two identical simulations, warms both up the same way
+/// (deterministic, so their states are identical), then times 500 full steps on one and 500 bare
+/// Rapier steps on the other. Criterion's two groups above are measured a minute apart and this
+/// machine's speed drifts more than the difference.
 fn paired_step_overhead() {
     const ROUNDS: usize = 21;
     const STEPS: usize = 500;
@@ -105,45 +108,26 @@ fn paired_step_overhead() {
             }
             (sim, nav)
         };
-        let mut ratios = Vec::new();
-        let (mut full_us, mut bare_us) = (Vec::new(), Vec::new());
-        for round in 0..ROUNDS {
-            let ((mut a, mut nav), (mut b, _)) = (warm(), warm());
-            let mut time_full = || {
+        let us_per_step = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e6 / STEPS as f64;
+        let p = paired(
+            ROUNDS,
+            || (warm(), warm().0),
+            |((a, nav), _)| {
                 let t = std::time::Instant::now();
                 for _ in 0..STEPS {
-                    a.step(&mut [&mut nav as &mut dyn Plugin]);
+                    a.step(&mut [nav as &mut dyn Plugin]);
                 }
-                t.elapsed().as_secs_f64() * 1e6 / STEPS as f64
-            };
-            let mut time_bare = || {
+                us_per_step(t)
+            },
+            |(_, b)| {
                 let t = std::time::Instant::now();
                 for _ in 0..STEPS {
                     b.physics_mut().step();
                 }
-                t.elapsed().as_secs_f64() * 1e6 / STEPS as f64
-            };
-            let (f, r) = if round % 2 == 0 {
-                let f = time_full();
-                (f, time_bare())
-            } else {
-                let r = time_bare();
-                (time_full(), r)
-            };
-            full_us.push(f);
-            bare_us.push(r);
-            ratios.push(f / r);
-        }
-        let median = |mut v: Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
-        println!(
-            "step/{name}: full {:.2} µs, bare {:.2} µs, ratio {:.3}×",
-            median(full_us),
-            median(bare_us),
-            median(ratios)
+                us_per_step(t)
+            },
         );
+        println!("step/{name}: full {:.2} µs, bare {:.2} µs, ratio {:.3}×", p.a, p.b, p.ratio);
     }
 }
 
