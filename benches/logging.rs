@@ -11,6 +11,7 @@ use std::time::{Duration, Instant};
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 

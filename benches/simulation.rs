@@ -14,6 +14,7 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Motion, Obstacle, Point, RobotStart, World};
 use paired::paired;
@@ -55,6 +56,7 @@ fn dense_world() -> World {
         time_limit: 1e9,
         reach_radius: 0.2,
         expert_path: vec![],
+        reference_path: vec![],
     }
 }
 

@@ -5,6 +5,7 @@
 
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, WheelSpeedModel};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 

@@ -22,12 +22,17 @@
 //! inside the controller's input/output layer ([`fuzzy::units`]) and in parameter files, where the
 //! paper's numbers read as printed.
 
+pub mod barn;
+pub mod bench;
 pub mod fuzzy;
+pub mod generate;
 pub mod learn;
 pub mod nav;
+pub mod planner;
 pub mod rerun_log;
 pub mod robot;
 pub mod ron_file;
 pub mod sim;
+pub mod suite;
 pub mod trajectory;
 pub mod world;

@@ -34,25 +34,82 @@ pub fn from_str<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T, FileE
     })
 }
 
-/// Reads and parses a RON file.
-pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, FileError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| FileError::new(path, 0, 0, format!("cannot read file: {e}")))?;
-    from_str(&text, path)
+/// Reads a text file; a file that is not UTF-8 is named with the offset of its first bad byte.
+pub fn read_text(path: &Path) -> Result<String, FileError> {
+    let bytes =
+        std::fs::read(path).map_err(|e| FileError::new(path, 0, 0, format!("cannot read file: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
+        let line = text.matches('\n').count() + 1;
+        let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        FileError::new(path, line, column, format!("not UTF-8 text: invalid byte at offset {at}"))
+    })
 }
 
-/// Serialises a value as pretty RON.
-pub fn to_string<T: Serialize>(value: &T) -> String {
-    let config = ron::ser::PrettyConfig::new().depth_limit(4).struct_names(true);
-    // Serialising the crate's own plain data types cannot fail (no maps with non-string keys,
-    // no non-serialisable values).
-    ron::ser::to_string_pretty(value, config).expect("crate types always serialise to RON")
+/// Reads and parses a RON file.
+pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, FileError> {
+    from_str(&read_text(path)?, path)
+}
+
+/// Serialises a value as pretty RON, breaking lines down to 4 levels of nesting.
+pub fn to_string<T: Serialize>(value: &T) -> Result<String, ron::Error> {
+    to_string_with_depth(value, 4)
+}
+
+/// Serialises a value as pretty RON, breaking lines down to `depth` levels of nesting (deeper
+/// values stay on one line).
+pub fn to_string_with_depth<T: Serialize>(value: &T, depth: usize) -> Result<String, ron::Error> {
+    let config = ron::ser::PrettyConfig::new().depth_limit(depth).struct_names(true);
+    ron::ser::to_string_pretty(value, config)
 }
 
 /// Writes a value as pretty RON.
 pub fn save<T: Serialize>(value: &T, path: &Path) -> Result<(), FileError> {
-    std::fs::write(path, to_string(value) + "\n")
+    save_text(to_string(value), path)
+}
+
+fn save_text(text: Result<String, ron::Error>, path: &Path) -> Result<(), FileError> {
+    let text = text.map_err(|e| FileError::new(path, 0, 0, format!("cannot write RON: {e}")))?;
+    std::fs::write(path, text + "\n")
         .map_err(|e| FileError::new(path, 0, 0, format!("cannot write file: {e}")))
+}
+
+/// A type kept in RON files (worlds, parameter sets, rule bases): one way to load, parse, print
+/// and save them, with errors that name the file, the line and the column.
+pub trait RonFile: Serialize + DeserializeOwned {
+    /// Levels of nesting the pretty printer puts on lines of their own.
+    const LINE_DEPTH: usize = 4;
+
+    /// Checks that the parser cannot make (a world's geometry): on failure, the message and the
+    /// line and column of `text` it concerns.
+    fn check_parsed(&self, _text: &str) -> Result<(), (usize, usize, String)> {
+        Ok(())
+    }
+
+    /// Loads and checks a file.
+    fn load(path: &Path) -> Result<Self, FileError> {
+        Self::from_ron(&read_text(path)?, path)
+    }
+
+    /// Parses and checks RON text; `path` labels errors.
+    fn from_ron(text: &str, path: &Path) -> Result<Self, FileError> {
+        let value: Self = from_str(text, path)?;
+        value
+            .check_parsed(text)
+            .map_err(|(line, column, message)| FileError::new(path, line, column, message))?;
+        Ok(value)
+    }
+
+    /// The value as pretty RON.
+    fn to_ron(&self) -> Result<String, ron::Error> {
+        to_string_with_depth(self, Self::LINE_DEPTH)
+    }
+
+    /// Writes the value as pretty RON.
+    fn save(&self, path: &Path) -> Result<(), FileError> {
+        save_text(self.to_ron(), path)
+    }
 }
 
 /// A finite `f64` (no NaN, no infinity); rejected where it is parsed.

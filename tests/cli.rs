@@ -3,6 +3,8 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
+use neurofuzzy_nav::ron_file::RonFile;
+
 fn nfnav(args: &[&str], stdin: &str) -> (bool, String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_nfnav"))
         .args(args)
@@ -50,7 +52,7 @@ fn a_bad_row_is_an_error_naming_its_line() {
 fn bad_parameter_files_are_errors_with_a_place() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("p.ron");
-    let text = neurofuzzy_nav::fuzzy::Params::paper_tuned().to_ron().replacen("160.0", "-1.0", 1);
+    let text = neurofuzzy_nav::fuzzy::Params::paper_tuned().to_ron().unwrap().replacen("160.0", "-1.0", 1);
     std::fs::write(&p, text).unwrap();
     let (ok, _, err) = nfnav(&["infer", "--params", p.to_str().unwrap()], "1,1,1,0,0\n");
     assert!(!ok);

@@ -10,6 +10,7 @@ use neurofuzzy_nav::learn::gradient::{RuleIndex, sample_gradient};
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
 use neurofuzzy_nav::learn::{self, Dataset, Ordering, TrainConfig};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, SupervisorConfig, demonstrate, record_inputs};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::trajectory::{self, Pose};
 use neurofuzzy_nav::world::{Point, World};

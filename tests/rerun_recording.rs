@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger, TRAIL_PIECE};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 use re_log_types::{LogMsg, StoreKind};

@@ -1,6 +1,7 @@
 //! The robot on its wheel joints, measured on the simulated body.
 
 use neurofuzzy_nav::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{ConstantSpeeds, Plugin, SimConfig, Simulation, WheelCommand};
 use neurofuzzy_nav::world::World;
 

@@ -1,6 +1,7 @@
 //! The sonar ring as exact cone queries, checked against geometry worked out by hand.
 
 use neurofuzzy_nav::robot::sonar::{MAX_RANGE, RING_RADIUS};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 

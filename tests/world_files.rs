@@ -1,6 +1,7 @@
 //! World files: the documented form parses, and every kind of bad file gets an error that names
 //! the file, the line and the column.
 
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::world::{Motion, Obstacle, Repeat, World};
 
 const SAMPLE: &str = r#"World(
@@ -44,7 +45,7 @@ fn the_documented_form_parses() {
     .unwrap();
     assert_eq!((minimal.time_limit, minimal.reach_radius, minimal.obstacles.len()), (900.0, 0.2, 0));
     // And it survives a round trip.
-    let back = World::from_ron(&w.to_ron(), "again.ron".as_ref()).unwrap();
+    let back = World::from_ron(&w.to_ron().unwrap(), "again.ron".as_ref()).unwrap();
     assert_eq!(back, w);
 }
 

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::world::{Motion, World};
 
 use super::CliResult;

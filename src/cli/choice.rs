@@ -4,6 +4,7 @@ use std::path::Path;
 
 use clap::Args;
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
+use neurofuzzy_nav::ron_file::RonFile;
 
 #[derive(Args, Clone, Debug)]
 pub struct ControllerArgs {

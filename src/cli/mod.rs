@@ -1,9 +1,12 @@
 //! Command-line interface. Each subcommand lives in its own module; they share the parameter and
 //! rule-set choices of [`choice`].
 
+mod bench;
 mod check;
 mod choice;
 mod export_fll;
+mod generate;
+mod import;
 mod infer;
 mod plot;
 mod prune;
@@ -48,6 +51,13 @@ enum Command {
     /// Suppress redundant rules: Fig 6 on the weight vectors, or by their effect on recorded
     /// inputs; `--table` compares with Table III.
     Prune(prune::Args),
+    /// Run every world of some suites (in parallel), one JSON line per episode, and summarize;
+    /// `bench summarize FILE…` summarizes saved lines.
+    Bench(bench::Args),
+    /// Write seeded worlds of a kind (clutter, traps, maze, crossing) for benchmark suites.
+    Generate(generate::Args),
+    /// Convert other benchmarks' worlds to world files (`import barn`).
+    Import(import::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -67,6 +77,9 @@ pub fn main() -> ExitCode {
         Command::Plot(args) => plot::run(args),
         Command::Train(args) => train::run(args),
         Command::Prune(args) => prune::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Generate(args) => generate::run(args),
+        Command::Import(args) => import::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

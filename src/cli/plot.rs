@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Plugin, Recorder, Simulation};
 use neurofuzzy_nav::world::{Point, World};
 use plotters::prelude::*;

@@ -7,6 +7,7 @@ use neurofuzzy_nav::fuzzy::{Params, RuleBase};
 use neurofuzzy_nav::learn::Dataset;
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, record_inputs};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::SimConfig;
 use neurofuzzy_nav::world::World;
 

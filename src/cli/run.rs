@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use neurofuzzy_nav::nav::{MemoryConfig, Navigator, NavigatorConfig, WheelSpeedModel};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
+use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
@@ -50,6 +51,35 @@ impl NavArgs {
         });
         let config = NavigatorConfig { wheel_model, memory, min_wheel_speed: self.min_wheel_speed };
         Ok(Navigator::new(self.controller.controller()?, config))
+    }
+
+    /// A short name of these settings for benchmark summaries, e.g. `paper-tuned, all rules`.
+    pub fn label(&self) -> String {
+        let stem =
+            |s: &str| std::path::Path::new(s).file_stem().and_then(|x| x.to_str()).unwrap_or(s).to_string();
+        let mut label = format!("{}, {} rules", stem(&self.controller.params), stem(&self.controller.rules));
+        if self.no_memory {
+            label += ", no memory";
+        }
+        if self.wheel_model != "relative" {
+            label += &format!(", {}", self.wheel_model);
+        }
+        label
+    }
+
+    /// Every setting, for the records of a benchmark.
+    pub fn settings(&self) -> serde_json::Value {
+        serde_json::json!({
+            "params": self.controller.params,
+            "rules": self.controller.rules,
+            "memory": !self.no_memory,
+            "wheel_model": self.wheel_model,
+            "gain": self.gain,
+            "virtual_bearing_deg": self.virtual_bearing_deg,
+            "min_wheel_speed": self.min_wheel_speed,
+            "control_period": self.control_period,
+            "time_limit": self.time_limit,
+        })
     }
 
     pub fn sim_config(&self) -> SimConfig {

@@ -2,12 +2,10 @@
 //! `n_ls`, in the paper's units (cm, degrees with negative = left, cm/s, cm/s²), so that eq 15 and
 //! eq 20 read here exactly as printed.
 
-use std::path::Path;
-
 use serde::{Deserialize, Serialize};
 
 use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS, OUTPUT_TERMS};
-use crate::ron_file::{self, FileError, Finite, Positive};
+use crate::ron_file::{Finite, Positive, RonFile};
 
 /// Why a parameter set is unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -135,26 +133,10 @@ impl Params {
         let hi = all.copied().fold(f64::NEG_INFINITY, f64::max);
         (lo, hi)
     }
-
-    /// Loads a parameter file (the RON form written by [`Params::save`]).
-    pub fn load(path: &Path) -> Result<Self, FileError> {
-        ron_file::load(path)
-    }
-
-    /// Parses parameters from RON text; `path` labels errors.
-    pub fn from_ron(text: &str, path: &Path) -> Result<Self, FileError> {
-        ron_file::from_str(text, path)
-    }
-
-    /// Writes the parameters as RON.
-    pub fn save(&self, path: &Path) -> Result<(), FileError> {
-        ron_file::save(self, path)
-    }
-
-    pub fn to_ron(&self) -> String {
-        ron_file::to_string(self)
-    }
 }
+
+/// Parameter sets are RON files in the paper's units (the form of [`ParamsFile`]).
+impl RonFile for Params {}
 
 // The file form: named fields per input, so a file reads like the paper's Fig 3.
 #[derive(Serialize, Deserialize)]
@@ -282,11 +264,12 @@ impl From<Params> for ParamsFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::Path;
 
     #[test]
     fn ron_round_trip_keeps_every_number() {
         for p in [Params::paper_initial(), Params::paper_tuned()] {
-            let text = p.to_ron();
+            let text = p.to_ron().unwrap();
             let back = Params::from_ron(&text, Path::new("mem.ron")).unwrap();
             assert_eq!(back, p);
         }
@@ -294,7 +277,7 @@ mod tests {
 
     #[test]
     fn zero_width_is_rejected_with_its_line() {
-        let text = Params::paper_tuned().to_ron().replacen("160.0", "0.0", 7);
+        let text = Params::paper_tuned().to_ron().unwrap().replacen("160.0", "0.0", 7);
         let err = Params::from_ron(&text, Path::new("bad.ron")).unwrap_err();
         assert!(err.message.contains("greater than 0"), "{err}");
         let line = text.lines().position(|l| l.contains("0.0") && l.contains("far")).unwrap();

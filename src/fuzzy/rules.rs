@@ -1,11 +1,9 @@
 //! The rule base (Table I) as data, and rule sets (any subset of it, or a user's own rules).
 
-use std::path::Path;
-
 use serde::{Deserialize, Serialize};
 
 use super::terms::{Accel, Direction, Distance, INPUT_FIRST_TERM, Speed};
-use crate::ron_file::{self, FileError};
+use crate::ron_file::RonFile;
 
 /// The IF part of a rule: one term per input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -201,24 +199,10 @@ impl RuleBase {
     pub fn get(&self, id: u16) -> Option<&Rule> {
         self.rules.iter().find(|r| r.id == id)
     }
-
-    /// Loads a rule base file (the RON form written by [`RuleBase::save`]).
-    pub fn load(path: &Path) -> Result<Self, FileError> {
-        ron_file::load(path)
-    }
-
-    pub fn from_ron(text: &str, path: &Path) -> Result<Self, FileError> {
-        ron_file::from_str(text, path)
-    }
-
-    pub fn save(&self, path: &Path) -> Result<(), FileError> {
-        ron_file::save(self, path)
-    }
-
-    pub fn to_ron(&self) -> String {
-        ron_file::to_string(self)
-    }
 }
+
+/// Rule bases are RON files (`RuleBase(rules: [...])`).
+impl RonFile for RuleBase {}
 
 impl Default for RuleBase {
     fn default() -> Self {
@@ -229,6 +213,7 @@ impl Default for RuleBase {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::Path;
 
     #[test]
     fn table_i_covers_every_antecedent_once() {
@@ -280,9 +265,9 @@ mod tests {
     #[test]
     fn ron_round_trip_and_errors() {
         let r = RuleBase::paper38();
-        let back = RuleBase::from_ron(&r.to_ron(), Path::new("r.ron")).unwrap();
+        let back = RuleBase::from_ron(&r.to_ron().unwrap(), Path::new("r.ron")).unwrap();
         assert_eq!(back, r);
-        let bad = r.to_ron().replacen("Slow", "Sluggish", 1);
+        let bad = r.to_ron().unwrap().replacen("Slow", "Sluggish", 1);
         let e = RuleBase::from_ron(&bad, Path::new("r.ron")).unwrap_err();
         assert!(e.line > 0 && e.message.contains("Sluggish"), "{e}");
         assert_eq!(RuleBase::new(vec![]), Err(RuleError::Empty));

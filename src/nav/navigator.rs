@@ -78,6 +78,12 @@ impl Navigator {
         }
     }
 
+    /// A navigator with the same controller and settings, in its initial state (for the next
+    /// episode).
+    pub fn fresh(&self) -> Navigator {
+        Navigator::new(self.controller.clone(), self.config.clone())
+    }
+
     pub fn controller(&self) -> &Controller {
         &self.controller
     }

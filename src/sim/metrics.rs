@@ -1,12 +1,12 @@
 //! Episode outcome and metrics, computed from the simulated world (not from what the controller
 //! believes).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::world::Point;
 
 /// What the robot touched.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ContactWith {
     /// A static obstacle, by its index in the world file.
     Obstacle(usize),
@@ -16,7 +16,7 @@ pub enum ContactWith {
 
 /// One distinct contact (a Rapier `CollisionEvent::Started` between the robot and an obstacle).
 /// Rapier reports a contact once the shapes are within its prediction distance (about 2 mm).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
     pub time_s: f64,
     pub with: ContactWith,
@@ -24,7 +24,7 @@ pub struct Contact {
 }
 
 /// The result of an episode.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
     pub world: String,
     /// The robot's centre came within `reach_radius` of the target.
@@ -37,7 +37,9 @@ pub struct Outcome {
     pub collisions: usize,
     /// Every contact, with the time of the first.
     pub contacts: Vec<Contact>,
-    /// Smallest distance between the robot's disc and any obstacle over the episode, m.
+    /// Smallest distance between the robot's disc and any obstacle over the episode, m
+    /// (infinite when nothing came within sonar range; JSON writes that as `null`).
+    #[serde(deserialize_with = "null_as_infinity")]
     pub min_clearance_m: f64,
     /// Distance from the robot's centre to the target at the end, m.
     pub final_distance_m: f64,
@@ -64,6 +66,11 @@ impl Outcome {
             if self.dead_cycle { ", dead cycle" } else { "" }
         )
     }
+}
+
+/// Reads back what JSON wrote for an infinite distance (`null`).
+fn null_as_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
 }
 
 /// Accumulates the metrics step by step.

@@ -3,6 +3,7 @@
 //!
 //! ```no_run
 //! use neurofuzzy_nav::sim::{ConstantSpeeds, SimConfig, Simulation, WheelCommand};
+//! use neurofuzzy_nav::ron_file::RonFile;
 //! use neurofuzzy_nav::world::World;
 //! let world = World::load("worlds/u_trap.ron".as_ref())?;
 //! let mut sim = Simulation::new(&world, SimConfig::default())?;
@@ -55,6 +56,9 @@ pub struct SimConfig {
     pub robot: RobotSpec,
     /// End the episode when the target is reached. Default true.
     pub stop_at_target: bool,
+    /// End the episode at the robot's first contact (as BARN does). Default false: the paper's
+    /// worlds are run to the end and every contact is counted.
+    pub stop_at_contact: bool,
     /// Trapped ("dead cycle") when the best distance to the target has not improved during this
     /// long at the end of an unsuccessful episode, s. Default 120.
     pub dead_cycle_window: f64,
@@ -69,6 +73,7 @@ impl Default for SimConfig {
             control_period: 0.1,
             robot: RobotSpec::default(),
             stop_at_target: true,
+            stop_at_contact: false,
             dead_cycle_window: 120.0,
             time_limit: None,
         }
@@ -467,6 +472,7 @@ impl Simulation {
         if (reached && self.config.stop_at_target)
             || self.time >= self.time_limit() - 1e-9
             || self.stop_requested
+            || (self.config.stop_at_contact && !self.metrics.contacts.is_empty())
         {
             let outcome = self.metrics.outcome(
                 &self.world.name,

@@ -29,14 +29,13 @@ pub mod motion;
 mod validate;
 
 use std::fmt;
-use std::path::Path;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 pub use motion::{Motion, Repeat};
 pub use validate::WorldError;
 
-use crate::ron_file::{self, FileError};
+use crate::ron_file::RonFile;
 use checked::{at_least_three, at_least_two, finite, positive, positive_pair};
 
 /// A point or vector in the world frame, m. Written `(x, y)` in files; NaN and infinities are
@@ -165,6 +164,10 @@ pub struct World {
     /// A demonstration path for supervised learning (Fig 10), if the world has one.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub expert_path: Vec<Point>,
+    /// A published shortest path from the start to the target, if the world comes with one
+    /// (BARN's `path_N.npy`): reported beside our planner's, never used to drive.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reference_path: Vec<Point>,
 }
 
 fn default_time_limit() -> f64 {
@@ -175,28 +178,20 @@ fn default_reach_radius() -> f64 {
     0.2
 }
 
-impl World {
-    /// Loads and validates a world file. Every error names the file, line and column.
-    pub fn load(path: &Path) -> Result<World, FileError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| FileError::new(path, 0, 0, format!("cannot read file: {e}")))?;
-        World::from_ron(&text, path)
-    }
+impl RonFile for World {
+    /// One obstacle, mover or point list per line: worlds can have hundreds of obstacles.
+    const LINE_DEPTH: usize = 2;
 
-    /// Parses and validates world RON text; `path` labels errors.
-    pub fn from_ron(text: &str, path: &Path) -> Result<World, FileError> {
-        let world: World = ron_file::from_str(text, path)?;
-        world.validate().map_err(|e| {
+    /// A parsed world is validated, and a problem found is located in the text.
+    fn check_parsed(&self, text: &str) -> Result<(), (usize, usize, String)> {
+        self.validate().map_err(|e| {
             let (line, column) = e.locate(text);
-            FileError::new(path, line, column, e.to_string())
-        })?;
-        Ok(world)
+            (line, column, e.to_string())
+        })
     }
+}
 
-    pub fn to_ron(&self) -> String {
-        ron_file::to_string(self)
-    }
-
+impl World {
     /// Checks what the parser cannot: shapes that make sense, a robot and a target that are not
     /// inside obstacles, movers that do not start on the robot.
     pub fn validate(&self) -> Result<(), WorldError> {

@@ -1,0 +1,14 @@
+#!/bin/sh
+# The command of one pod of the Indexed Job: its shard of the benchmark, written to the shared
+# results volume. SHARDS must equal the Job's `completions`.
+set -eu
+: "${JOB_COMPLETION_INDEX:?run in an Indexed Job}"
+: "${SHARDS:?set SHARDS to the Job's completions}"
+nfnav=${NFNAV:-nfnav}
+out=${RESULTS:-/results}
+mkdir -p "$out"
+[ "$#" -gt 0 ] || set -- benches/suites/barn.ron
+exec "$nfnav" bench "$@" \
+  --jobs "${JOBS:-1}" \
+  --shard "${JOB_COMPLETION_INDEX}/${SHARDS}" \
+  --out "$out/shard_${JOB_COMPLETION_INDEX}.jsonl"

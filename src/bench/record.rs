@@ -1,0 +1,126 @@
+//! One episode's record: one JSON line of a benchmark's output.
+
+use serde::{Deserialize, Serialize};
+
+use super::{BenchConfig, Episode, barn_score};
+use crate::sim::{ContactWith, Outcome};
+
+/// How an episode ended, BARN's way: a contact is a failure whatever came after.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Reached the success disc without touching anything.
+    Success,
+    /// Touched an obstacle or a mover.
+    Collision,
+    /// Neither, when the time ran out.
+    Timeout,
+    /// The episode could not run (unreadable, invalid or unsolvable world).
+    Error,
+}
+
+/// One episode: every field of `nfnav run --json` (when it ran) and the benchmark's own.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub suite: String,
+    /// The world's file, or none for a generated world.
+    pub world_file: Option<String>,
+    /// The world's name in the suite (its file, or the generated world's name).
+    pub world_id: String,
+    /// Position in the unsharded list of episodes, and that list's length.
+    pub episode: usize,
+    pub episodes_total: usize,
+    pub shard: String,
+    pub replicate: u32,
+    pub seed: u64,
+    /// The navigator's short name, for summaries, and its settings in full.
+    pub label: String,
+    pub settings: serde_json::Value,
+    pub status: Status,
+    /// Why the episode could not run (status `error`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Whether the robot was hit by a mover (its first contact was with one).
+    #[serde(default)]
+    pub hit_by_mover: bool,
+    #[serde(flatten)]
+    pub outcome: Option<Outcome>,
+    /// The planner's shortest path into the success disc, m.
+    pub optimal_length_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimal_note: Option<String>,
+    /// The world's published shortest path (BARN's), m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_length_m: Option<f64>,
+    /// Travelled / optimal, for successes.
+    pub path_ratio: Option<f64>,
+    /// BARN's score (0 for a failure), where there is an optimal path.
+    pub barn_score: Option<f64>,
+    pub wall_time_s: f64,
+}
+
+impl Record {
+    pub(super) fn new(ep: &Episode<'_>, config: &BenchConfig) -> Record {
+        Record {
+            suite: ep.suite.to_string(),
+            world_file: ep.world.file.as_ref().map(|f| f.display().to_string()),
+            world_id: ep.world.id.clone(),
+            episode: ep.index,
+            episodes_total: config.episodes_total,
+            shard: config.shard.to_string(),
+            replicate: ep.replicate,
+            seed: ep.seed,
+            label: config.label.clone(),
+            settings: config.settings.clone(),
+            status: Status::Error,
+            error: None,
+            hit_by_mover: false,
+            outcome: None,
+            optimal_length_m: None,
+            optimal_note: None,
+            reference_length_m: None,
+            path_ratio: None,
+            barn_score: None,
+            wall_time_s: 0.0,
+        }
+    }
+
+    pub(super) fn set_outcome(&mut self, o: Outcome) {
+        self.status = if o.collisions > 0 {
+            Status::Collision
+        } else if o.reached {
+            Status::Success
+        } else {
+            Status::Timeout
+        };
+        self.hit_by_mover = matches!(o.contacts.first(), Some(c) if matches!(c.with, ContactWith::Mover(_)));
+        let success = self.status == Status::Success;
+        if let Some(opt) = self.optimal_length_m {
+            self.barn_score = Some(barn_score(success, opt, o.time_s));
+            if success && opt > 0.0 {
+                self.path_ratio = Some(o.path_length_m / opt);
+            }
+        }
+        self.outcome = Some(o);
+    }
+
+    pub(super) fn set_error(&mut self, why: String) {
+        self.status = Status::Error;
+        self.error = Some(why);
+        (self.optimal_length_m, self.path_ratio, self.barn_score) = (None, None, None);
+    }
+
+    /// The record as one JSON line (no newline).
+    pub fn to_json_line(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
+    }
+
+    /// The same record without its wall time: what must not depend on threads or shards.
+    pub fn without_timing(&self) -> Record {
+        Record { wall_time_s: 0.0, shard: String::new(), ..self.clone() }
+    }
+
+    pub fn dead_cycle(&self) -> bool {
+        self.outcome.as_ref().is_some_and(|o| o.dead_cycle)
+    }
+}

@@ -1,0 +1,244 @@
+//! Summaries of benchmark records: per navigator and suite, the rates of success, collision,
+//! timeout and dead cycle (with 95 % Wilson intervals when worlds were run with several seeds),
+//! the mean time and path ratio over successes, and the mean BARN score.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+
+use super::{Record, Status};
+
+/// One line of the summary table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SummaryRow {
+    pub label: String,
+    pub suite: String,
+    pub episodes: usize,
+    /// Episodes that could not run.
+    pub errors: usize,
+    pub successes: usize,
+    pub collisions: usize,
+    pub timeouts: usize,
+    pub dead_cycles: usize,
+    /// Mean time to the target over successes, s.
+    pub mean_time_s: Option<f64>,
+    /// Mean path ratio over successes.
+    pub mean_path_ratio: Option<f64>,
+    /// Mean BARN score over the episodes that ran and have an optimal path.
+    pub mean_barn_score: Option<f64>,
+    /// Whether any world ran with more than one seed (intervals are then shown).
+    pub replicated: bool,
+}
+
+impl SummaryRow {
+    /// Episodes that ran (the denominator of every rate).
+    pub fn ran(&self) -> usize {
+        self.episodes - self.errors
+    }
+    fn rate(&self, n: usize) -> f64 {
+        if self.ran() == 0 { 0.0 } else { n as f64 / self.ran() as f64 }
+    }
+    pub fn success_rate(&self) -> f64 {
+        self.rate(self.successes)
+    }
+    pub fn collision_rate(&self) -> f64 {
+        self.rate(self.collisions)
+    }
+    pub fn timeout_rate(&self) -> f64 {
+        self.rate(self.timeouts)
+    }
+    pub fn dead_cycle_rate(&self) -> f64 {
+        self.rate(self.dead_cycles)
+    }
+}
+
+/// The summary of some records: one row per navigator label and suite, in first-seen order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    pub rows: Vec<SummaryRow>,
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+impl Summary {
+    pub fn of(records: &[Record]) -> Summary {
+        let mut order: Vec<(String, String)> = Vec::new();
+        let mut groups: BTreeMap<(String, String), Vec<&Record>> = BTreeMap::new();
+        for r in records {
+            let key = (r.label.clone(), r.suite.clone());
+            if !groups.contains_key(&key) {
+                order.push(key.clone());
+            }
+            groups.entry(key).or_default().push(r);
+        }
+        let rows = order
+            .into_iter()
+            .map(|key| {
+                let g = &groups[&key];
+                let count = |s: Status| g.iter().filter(|r| r.status == s).count();
+                let successes: Vec<&&Record> = g.iter().filter(|r| r.status == Status::Success).collect();
+                let times: Vec<f64> =
+                    successes.iter().filter_map(|r| r.outcome.as_ref().map(|o| o.time_s)).collect();
+                let ratios: Vec<f64> = successes.iter().filter_map(|r| r.path_ratio).collect();
+                let scores: Vec<f64> = g.iter().filter_map(|r| r.barn_score).collect();
+                SummaryRow {
+                    label: key.0,
+                    suite: key.1,
+                    episodes: g.len(),
+                    errors: count(Status::Error),
+                    successes: count(Status::Success),
+                    collisions: count(Status::Collision),
+                    timeouts: count(Status::Timeout),
+                    dead_cycles: g.iter().filter(|r| r.dead_cycle()).count(),
+                    mean_time_s: mean(&times),
+                    mean_path_ratio: mean(&ratios),
+                    mean_barn_score: mean(&scores),
+                    replicated: g.iter().any(|r| r.replicate > 0),
+                }
+            })
+            .collect();
+        Summary { rows }
+    }
+}
+
+/// The 95 % Wilson score interval of a rate of `k` in `n`.
+pub fn wilson_interval(k: usize, n: usize) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let (n, p, z) = (n as f64, k as f64 / n as f64, 1.959_963_984_540_054);
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let pct = |row: &SummaryRow, k: usize| {
+            let v = format!("{:.1}", 100.0 * row.rate(k));
+            if row.replicated {
+                let (lo, hi) = wilson_interval(k, row.ran());
+                format!("{v} [{:.1}, {:.1}]", 100.0 * lo, 100.0 * hi)
+            } else {
+                v
+            }
+        };
+        let opt = |v: Option<f64>, digits: usize| v.map_or("–".to_string(), |v| format!("{v:.digits$}"));
+        let header = [
+            "navigator",
+            "suite",
+            "episodes",
+            "errors",
+            "success %",
+            "collision %",
+            "timeout %",
+            "dead cycle %",
+            "mean time s",
+            "path ratio",
+            "BARN score",
+        ];
+        let rows: Vec<[String; 11]> = self
+            .rows
+            .iter()
+            .map(|r| {
+                [
+                    r.label.clone(),
+                    r.suite.clone(),
+                    r.episodes.to_string(),
+                    r.errors.to_string(),
+                    pct(r, r.successes),
+                    pct(r, r.collisions),
+                    pct(r, r.timeouts),
+                    pct(r, r.dead_cycles),
+                    opt(r.mean_time_s, 1),
+                    opt(r.mean_path_ratio, 3),
+                    opt(r.mean_barn_score, 4),
+                ]
+            })
+            .collect();
+        let mut widths = header.map(|h| h.chars().count());
+        for row in &rows {
+            for (w, cell) in widths.iter_mut().zip(row) {
+                *w = (*w).max(cell.chars().count());
+            }
+        }
+        let line = |f: &mut fmt::Formatter<'_>, cells: &[String]| -> fmt::Result {
+            for (i, (cell, w)) in cells.iter().zip(widths).enumerate() {
+                let pad = w - cell.chars().count();
+                // Names left, numbers right.
+                if i < 2 {
+                    write!(f, "{cell}{}", " ".repeat(pad))?;
+                } else {
+                    write!(f, "{}{cell}", " ".repeat(pad))?;
+                }
+                write!(f, "{}", if i + 1 < cells.len() { "  " } else { "\n" })?;
+            }
+            Ok(())
+        };
+        line(f, &header.map(String::from))?;
+        for row in &rows {
+            line(f, row)?;
+        }
+        Ok(())
+    }
+}
+
+/// Why saved records cannot be merged into one summary.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MergeError {
+    #[error(
+        "navigator `{label}`: episode {episode} appears more than once (overlapping shards, or the same file twice)"
+    )]
+    Duplicate { label: String, episode: usize },
+    #[error(
+        "navigator `{label}`: {missing} of {total} episodes are missing (the first: {first:?}): a shard is missing or was interrupted"
+    )]
+    Missing { label: String, missing: usize, total: usize, first: Vec<usize> },
+    #[error(
+        "navigator `{label}`: records disagree on the number of episodes ({a} and {b}): they come from different benchmarks"
+    )]
+    Mismatch { label: String, a: usize, b: usize },
+}
+
+/// Checks that the records of each navigator cover their benchmark's episodes exactly once: the
+/// merge of complete, non-overlapping shards.
+pub fn check_complete(records: &[Record]) -> Result<(), MergeError> {
+    let mut seen: BTreeMap<&str, (usize, BTreeSet<usize>)> = BTreeMap::new();
+    for r in records {
+        let (total, set) = seen.entry(&r.label).or_insert((r.episodes_total, BTreeSet::new()));
+        if *total != r.episodes_total {
+            return Err(MergeError::Mismatch { label: r.label.clone(), a: *total, b: r.episodes_total });
+        }
+        if !set.insert(r.episode) {
+            return Err(MergeError::Duplicate { label: r.label.clone(), episode: r.episode });
+        }
+    }
+    for (label, (total, set)) in seen {
+        if set.len() != total {
+            let first: Vec<usize> = (0..total).filter(|i| !set.contains(i)).take(5).collect();
+            return Err(MergeError::Missing {
+                label: label.to_string(),
+                missing: total - set.len(),
+                total,
+                first,
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_interval_known_values() {
+        // 50 of 100: 0.5 ± 0.0962 (standard tables: [0.404, 0.596]).
+        let (lo, hi) = wilson_interval(50, 100);
+        assert!((lo - 0.4038).abs() < 1e-3 && (hi - 0.5962).abs() < 1e-3, "{lo} {hi}");
+        let (lo, hi) = wilson_interval(0, 10);
+        assert_eq!(lo, 0.0);
+        assert!((hi - 0.2775).abs() < 1e-3, "{hi}");
+    }
+}

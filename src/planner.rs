@@ -1,0 +1,328 @@
+//! The shortest collision-free path of the robot's disc through a world's static obstacles: the
+//! yardstick of the benchmarks (path ratio, BARN score) and the generators' solvability check.
+//!
+//! Lazy Theta* (an any-angle A*) on an occupancy grid: a cell is blocked when its centre is
+//! closer than the robot's radius to an obstacle, so the grid is the obstacles inflated by the
+//! robot, and a path through free cells is one the robot's centre can follow. Any-angle moves are
+//! checked cell by cell along the segment, so the path is not bent to the grid's eight
+//! directions. The goal is the success disc (the target's reach radius), not the target point:
+//! a robot has succeeded once its centre is in the disc, so that is what the shortest path
+//! reaches. Movers are ignored (the static part of a world).
+
+use std::cmp::Ordering as CmpOrdering;
+use std::collections::BinaryHeap;
+
+use crate::robot::ROBOT_RADIUS;
+use crate::world::geometry::{self, vector};
+use crate::world::{Motion, Point, World};
+
+/// How the planner discretises a world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannerConfig {
+    /// Grid cell size, m (at most 5 cm for the benchmarks' figures).
+    pub resolution: f64,
+    /// Clearance kept on top of the robot's radius, m.
+    pub clearance: f64,
+    /// Free space around the world's obstacles, start and target that paths may use, m.
+    pub margin: f64,
+    /// Largest grid; a larger world is planned on coarser cells (the plan says which).
+    pub max_cells: usize,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig { resolution: 0.05, clearance: 0.0, margin: 1.0, max_cells: 8_000_000 }
+    }
+}
+
+/// A shortest path from the robot's start into the target's success disc.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Start, corners, and the point where the path enters the success disc.
+    pub points: Vec<Point>,
+    /// Length of the path, m.
+    pub length: f64,
+    /// The cell size it was planned on, m.
+    pub resolution: f64,
+}
+
+/// Why there is no optimal path.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum PlanError {
+    #[error("the target moves: there is no single optimal path")]
+    MovingTarget,
+    #[error("no collision-free path for the robot's disc from the start to the target")]
+    NoPath,
+    #[error("obstacle geometry: {0}")]
+    Geometry(#[from] geometry::GeometryError),
+}
+
+/// The shortest path of the robot's disc from `world`'s start into its success disc.
+pub fn shortest_path(world: &World, config: &PlannerConfig) -> Result<Plan, PlanError> {
+    let Motion::Fixed(target) = world.target else { return Err(PlanError::MovingTarget) };
+    let grid = Grid::build(world, target, config)?;
+    grid.search(world.robot.position, target, world.reach_radius)
+}
+
+/// The occupancy grid of the inflated obstacles.
+struct Grid {
+    origin: Point,
+    res: f64,
+    nx: usize,
+    ny: usize,
+    blocked: Vec<bool>,
+}
+
+impl Grid {
+    fn build(world: &World, target: Point, config: &PlannerConfig) -> Result<Grid, PlanError> {
+        let inflate = ROBOT_RADIUS + config.clearance;
+        let parts: Vec<_> = world
+            .obstacles
+            .iter()
+            .map(geometry::convex_parts)
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
+            .flatten()
+            .collect();
+        let (mut lo, mut hi) = (world.robot.position, world.robot.position);
+        let mut grow = |p: Point| {
+            (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(p.x), lo.y.min(p.y), hi.x.max(p.x), hi.y.max(p.y));
+        };
+        grow(target);
+        let boxes: Vec<_> = parts.iter().map(|p| p.shape.compute_aabb(&p.pose)).collect();
+        for b in &boxes {
+            grow(Point::new(b.mins.x as f64, b.mins.y as f64));
+            grow(Point::new(b.maxs.x as f64, b.maxs.y as f64));
+        }
+        let m = config.margin.max(inflate);
+        let (origin, size) =
+            (Point::new(lo.x - m, lo.y - m), Point::new(hi.x - lo.x + 2.0 * m, hi.y - lo.y + 2.0 * m));
+        let mut res = config.resolution;
+        while (size.x / res).ceil() * (size.y / res).ceil() > config.max_cells as f64 {
+            res *= 2.0;
+        }
+        let (nx, ny) = ((size.x / res).ceil() as usize, (size.y / res).ceil() as usize);
+        let mut grid = Grid { origin, res, nx, ny, blocked: vec![false; nx * ny] };
+        for (part, b) in parts.iter().zip(&boxes) {
+            let (i0, j0) = grid.cell_floor(b.mins.x as f64 - inflate, b.mins.y as f64 - inflate);
+            let (i1, j1) = grid.cell_floor(b.maxs.x as f64 + inflate, b.maxs.y as f64 + inflate);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    let k = j * nx + i;
+                    if !grid.blocked[k] {
+                        let c = vector(grid.centre(k));
+                        grid.blocked[k] =
+                            (part.shape.distance_to_point(&part.pose, c, true) as f64) < inflate;
+                    }
+                }
+            }
+        }
+        Ok(grid)
+    }
+
+    /// The cell containing a point, clamped to the grid.
+    fn cell_floor(&self, x: f64, y: f64) -> (usize, usize) {
+        let i = ((x - self.origin.x) / self.res).floor().clamp(0.0, (self.nx - 1) as f64);
+        let j = ((y - self.origin.y) / self.res).floor().clamp(0.0, (self.ny - 1) as f64);
+        (i as usize, j as usize)
+    }
+
+    fn centre(&self, k: usize) -> Point {
+        let (i, j) = (k % self.nx, k / self.nx);
+        Point::new(self.origin.x + (i as f64 + 0.5) * self.res, self.origin.y + (j as f64 + 0.5) * self.res)
+    }
+
+    /// Whether the segment from `a` to `b` crosses only free cells (every cell it touches).
+    fn line_of_sight(&self, a: Point, b: Point) -> bool {
+        // Amanatides–Woo traversal in cell units.
+        let to_grid = |p: Point| ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
+        let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
+        let (mut i, mut j) = (ax.floor() as i64, ay.floor() as i64);
+        let (ie, je) = (bx.floor() as i64, by.floor() as i64);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
+        let next = |v: f64, s: i64| if s > 0 { v.floor() + 1.0 } else { v.floor() };
+        let mut t_max_x = if dx != 0.0 { (next(ax, si) - ax) / dx } else { f64::INFINITY };
+        let mut t_max_y = if dy != 0.0 { (next(ay, sj) - ay) / dy } else { f64::INFINITY };
+        let t_dx = if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY };
+        let t_dy = if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY };
+        let limit = (ie - i).abs() + (je - j).abs() + 2;
+        for _ in 0..=limit {
+            if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
+                return false;
+            }
+            if self.blocked[j as usize * self.nx + i as usize] {
+                return false;
+            }
+            if i == ie && j == je {
+                return true;
+            }
+            // Through a corner exactly: both neighbours are touched, step both.
+            if (t_max_x - t_max_y).abs() < 1e-12 {
+                let (ci, cj) = (i + si, j + sj);
+                for (x, y) in [(ci, j), (i, cj)] {
+                    if x >= 0
+                        && y >= 0
+                        && x < self.nx as i64
+                        && y < self.ny as i64
+                        && self.blocked[y as usize * self.nx + x as usize]
+                    {
+                        return false;
+                    }
+                }
+                (i, j) = (ci, cj);
+                t_max_x += t_dx;
+                t_max_y += t_dy;
+            } else if t_max_x < t_max_y {
+                i += si;
+                t_max_x += t_dx;
+            } else {
+                j += sj;
+                t_max_y += t_dy;
+            }
+        }
+        true
+    }
+
+    /// Lazy Theta* from `start` (any point) to the first cell whose centre lies in the disc of
+    /// `radius` around `target`.
+    fn search(mut self, start: Point, target: Point, radius: f64) -> Result<Plan, PlanError> {
+        let n = self.nx * self.ny;
+        let (si, sj) = self.cell_floor(start.x, start.y);
+        let start_cell = sj * self.nx + si;
+        // The robot's start is valid (clear of obstacles by its radius); its cell's centre may
+        // still be a little too close. The start itself is where the path begins.
+        self.blocked[start_cell] = false;
+        // Node n is the start point itself; nodes below n are cells.
+        let pos = |k: usize, g: &Grid| if k == n { start } else { g.centre(k) };
+        let h = |p: Point| (p.distance(target) - radius).max(0.0);
+        let mut g = vec![f64::INFINITY; n + 1];
+        let mut parent = vec![usize::MAX; n + 1];
+        let mut closed = vec![false; n];
+        g[n] = 0.0;
+        g[start_cell] = start.distance(self.centre(start_cell));
+        parent[start_cell] = n;
+        let mut open = BinaryHeap::new();
+        open.push(Open { f: g[start_cell] + h(self.centre(start_cell)), node: start_cell });
+        let in_goal = |p: Point| p.distance(target) <= radius;
+        if in_goal(start) {
+            return Ok(Plan { points: vec![start], length: 0.0, resolution: self.res });
+        }
+        while let Some(Open { node: s, .. }) = open.pop() {
+            if closed[s] {
+                continue;
+            }
+            let here = self.centre(s);
+            // Lazy Theta*: the parent was assumed visible; if not, take the best closed
+            // neighbour instead.
+            if !self.line_of_sight(pos(parent[s], &self), here) {
+                let (mut best, mut best_g) = (parent[s], f64::INFINITY);
+                for t in self.neighbours(s) {
+                    if closed[t] {
+                        let cand = g[t] + self.centre(t).distance(here);
+                        if cand < best_g {
+                            (best, best_g) = (t, cand);
+                        }
+                    }
+                }
+                (parent[s], g[s]) = (best, best_g);
+            }
+            closed[s] = true;
+            if in_goal(here) {
+                return Ok(self.trace(s, &parent, n, start, target, radius));
+            }
+            let (p, gp) = (parent[s], g[parent[s]]);
+            let from = pos(p, &self);
+            for t in self.neighbours(s) {
+                if closed[t] || self.blocked[t] {
+                    continue;
+                }
+                let c = self.centre(t);
+                let cand = gp + from.distance(c);
+                if cand < g[t] {
+                    (g[t], parent[t]) = (cand, p);
+                    open.push(Open { f: cand + h(c), node: t });
+                }
+            }
+        }
+        Err(PlanError::NoPath)
+    }
+
+    fn neighbours(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
+        (-1..=1i64).flat_map(move |dj| (-1..=1i64).map(move |di| (i + di, j + dj))).filter_map(
+            move |(x, y)| {
+                let inside = x >= 0 && y >= 0 && x < self.nx as i64 && y < self.ny as i64 && (x, y) != (i, j);
+                inside.then(|| y as usize * self.nx + x as usize)
+            },
+        )
+    }
+
+    /// The path back from the goal cell, its last segment cut where it enters the disc.
+    fn trace(
+        &self,
+        goal: usize,
+        parent: &[usize],
+        start_node: usize,
+        start: Point,
+        target: Point,
+        radius: f64,
+    ) -> Plan {
+        let mut points = vec![self.centre(goal)];
+        let mut k = goal;
+        while k != start_node {
+            k = parent[k];
+            points.push(if k == start_node { start } else { self.centre(k) });
+        }
+        points.reverse();
+        // From the last vertex before the disc, straight for the disc's nearest point if it is in
+        // sight, else to where the segment to the goal cell crosses the disc's boundary.
+        if let [.., a, b] = points[..] {
+            let d = a.distance(target);
+            if d > radius {
+                let nearest = target.lerp(a, radius / d);
+                points.pop();
+                points.push(if self.line_of_sight(a, nearest) {
+                    nearest
+                } else {
+                    enter_disc(a, b, target, radius)
+                });
+            }
+        }
+        let length = points.windows(2).map(|w| w[0].distance(w[1])).sum();
+        Plan { points, length, resolution: self.res }
+    }
+}
+
+/// The first point of the segment `a`→`b` (with `a` outside, `b` inside) on the circle.
+fn enter_disc(a: Point, b: Point, c: Point, r: f64) -> Point {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let (fx, fy) = (a.x - c.x, a.y - c.y);
+    let qa = dx * dx + dy * dy;
+    let qb = 2.0 * (fx * dx + fy * dy);
+    let qc = fx * fx + fy * fy - r * r;
+    let disc = (qb * qb - 4.0 * qa * qc).max(0.0);
+    let t = ((-qb - disc.sqrt()) / (2.0 * qa)).clamp(0.0, 1.0);
+    a.lerp(b, t)
+}
+
+/// An open-list entry, ordered so the heap pops the smallest `f` first.
+#[derive(PartialEq)]
+struct Open {
+    f: f64,
+    node: usize,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> CmpOrdering {
+        other.f.total_cmp(&self.f).then_with(|| other.node.cmp(&self.node))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<CmpOrdering> {
+        Some(self.cmp(other))
+    }
+}

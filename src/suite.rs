@@ -1,0 +1,197 @@
+//! Benchmark suites: the worlds a benchmark runs. A suite is a directory of world files, a single
+//! world file, or a RON manifest that lists files, directories and generated worlds:
+//!
+//! ```ron
+//! Suite(
+//!     name: "mixed",
+//!     worlds: [
+//!         File("../worlds/u_trap.ron"),
+//!         Dir("../worlds/barn"),
+//!         Generate(kind: Maze(()), seed: 1, count: 10),
+//!         Generate(kind: Clutter((fill: (0.2, 0.2))), seed: 7, count: 5),
+//!     ],
+//! )
+//! ```
+//!
+//! Paths in a manifest are relative to the manifest. A world that cannot be read or generated
+//! stays in the suite with the reason, so a benchmark reports it instead of dropping it; a suite
+//! that cannot be read at all, or has no worlds, is an error.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::generate::{self, Kind};
+use crate::ron_file::{self, FileError, RonFile};
+use crate::world::World;
+
+/// The worlds of one suite, in a stable order.
+#[derive(Clone, Debug)]
+pub struct Suite {
+    pub name: String,
+    pub worlds: Vec<SuiteWorld>,
+}
+
+/// One world of a suite, or why it could not be had.
+#[derive(Clone, Debug)]
+pub struct SuiteWorld {
+    /// The world's file as found (a manifest's entries resolved against the manifest), or none
+    /// for a generated world.
+    pub file: Option<PathBuf>,
+    /// A name for reports: the file path, or the generated world's name.
+    pub id: String,
+    pub world: Result<World, String>,
+}
+
+/// Why a suite cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SuiteError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error("{}: cannot read the directory: {source}", path.display())]
+    Dir { path: PathBuf, source: std::io::Error },
+    #[error("{}: the suite has no worlds", .0.display())]
+    Empty(PathBuf),
+}
+
+#[derive(Deserialize)]
+#[serde(rename = "Suite", deny_unknown_fields)]
+struct Manifest {
+    name: String,
+    worlds: Vec<Entry>,
+}
+
+#[derive(Deserialize)]
+enum Entry {
+    File(PathBuf),
+    Dir(PathBuf),
+    Generate { kind: Kind, seed: u64, count: u32 },
+}
+
+impl Suite {
+    /// Reads a suite: a directory of `.ron` world files, a world file, or a manifest.
+    pub fn load(path: &Path) -> Result<Suite, SuiteError> {
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("suite").to_string();
+        let worlds = if path.is_dir() {
+            dir_worlds(path)?
+        } else {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| FileError::new(path, 0, 0, format!("cannot read file: {e}")))?;
+            if leading_identifier(&text) == "Suite" {
+                let manifest: Manifest = ron_file::from_str(&text, path)?;
+                let base = path.parent().unwrap_or(Path::new("."));
+                let mut worlds = Vec::new();
+                for entry in manifest.worlds {
+                    match entry {
+                        Entry::File(f) => worlds.push(file_world(&base.join(f))),
+                        Entry::Dir(d) => worlds.extend(dir_worlds(&base.join(d))?),
+                        Entry::Generate { kind, seed, count } => worlds.extend(generated(&kind, seed, count)),
+                    }
+                }
+                return non_empty(Suite { name: manifest.name, worlds }, path);
+            }
+            vec![file_world(path)]
+        };
+        non_empty(Suite { name, worlds }, path)
+    }
+
+    /// A suite of generated worlds.
+    pub fn generated(name: &str, kind: &Kind, seed: u64, count: u32) -> Suite {
+        Suite { name: name.to_string(), worlds: generated(kind, seed, count) }
+    }
+}
+
+fn non_empty(suite: Suite, path: &Path) -> Result<Suite, SuiteError> {
+    if suite.worlds.is_empty() { Err(SuiteError::Empty(path.to_path_buf())) } else { Ok(suite) }
+}
+
+fn file_world(path: &Path) -> SuiteWorld {
+    SuiteWorld {
+        file: Some(path.to_path_buf()),
+        id: path.display().to_string(),
+        world: World::load(path).map_err(|e| e.to_string()),
+    }
+}
+
+fn dir_worlds(dir: &Path) -> Result<Vec<SuiteWorld>, SuiteError> {
+    let read =
+        std::fs::read_dir(dir).map_err(|source| SuiteError::Dir { path: dir.to_path_buf(), source })?;
+    let mut files: Vec<PathBuf> = read
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "ron") && p.is_file())
+        .collect();
+    files.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
+    Ok(files.iter().map(|f| file_world(f)).collect())
+}
+
+fn generated(kind: &Kind, seed: u64, count: u32) -> Vec<SuiteWorld> {
+    (0..count)
+        .map(|i| {
+            let id = format!("{}_{seed}_{i:03}", kind.name());
+            SuiteWorld {
+                file: None,
+                world: generate::generate(kind, seed, i).map_err(|e| format!("{id}: {e}")),
+                id,
+            }
+        })
+        .collect()
+}
+
+/// The first identifier of RON text, past whitespace and comments (`World` or `Suite`).
+fn leading_identifier(text: &str) -> &str {
+    let mut rest = text;
+    loop {
+        rest = rest.trim_start();
+        if let Some(r) = rest.strip_prefix("//") {
+            rest = r.split_once('\n').map_or("", |(_, after)| after);
+        } else if let Some(r) = rest.strip_prefix("/*") {
+            rest = r.split_once("*/").map_or("", |(_, after)| after);
+        } else {
+            break;
+        }
+    }
+    let end = rest.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(rest.len());
+    &rest[..end]
+}
+
+/// Orders `world_2` before `world_10`: runs of digits compare as numbers.
+pub fn natural_cmp(a: &str, b: &str) -> std::cmp::Ordering {
+    let (mut a, mut b) = (a, b);
+    loop {
+        match (a.chars().next(), b.chars().next()) {
+            (None, None) => return std::cmp::Ordering::Equal,
+            (None, _) => return std::cmp::Ordering::Less,
+            (_, None) => return std::cmp::Ordering::Greater,
+            (Some(x), Some(y)) if x.is_ascii_digit() && y.is_ascii_digit() => {
+                let da = a.find(|c: char| !c.is_ascii_digit()).unwrap_or(a.len());
+                let db = b.find(|c: char| !c.is_ascii_digit()).unwrap_or(b.len());
+                let (na, nb) = (a[..da].trim_start_matches('0'), b[..db].trim_start_matches('0'));
+                let ord = na.len().cmp(&nb.len()).then_with(|| na.cmp(nb)).then_with(|| da.cmp(&db));
+                if ord.is_ne() {
+                    return ord;
+                }
+                (a, b) = (&a[da..], &b[db..]);
+            }
+            (Some(x), Some(y)) => {
+                if x != y {
+                    return x.cmp(&y);
+                }
+                (a, b) = (&a[x.len_utf8()..], &b[y.len_utf8()..]);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn natural_order_and_leading_identifier() {
+        let mut v = vec!["world_10.ron", "world_2.ron", "world_1.ron", "a.ron"];
+        v.sort_by(|a, b| natural_cmp(a, b));
+        assert_eq!(v, ["a.ron", "world_1.ron", "world_2.ron", "world_10.ron"]);
+        assert_eq!(leading_identifier("// c\n /* x */ Suite(name: \"s\")"), "Suite");
+        assert_eq!(leading_identifier("World(\n"), "World");
+    }
+}
