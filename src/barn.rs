@@ -206,8 +206,3 @@ pub fn reference_path(cells: &[(i64, i64)]) -> Vec<Point> {
     points.dedup();
     points
 }
-
-/// Length of a polyline, m.
-pub fn length(points: &[Point]) -> f64 {
-    points.windows(2).map(|w| w[0].distance(w[1])).sum()
-}

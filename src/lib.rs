@@ -34,5 +34,6 @@ pub mod robot;
 pub mod ron_file;
 pub mod sim;
 pub mod suite;
+pub mod telemetry;
 pub mod trajectory;
 pub mod world;

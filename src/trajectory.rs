@@ -1,31 +1,27 @@
 //! Measures on recorded trajectories: how smooth a path is, and how far apart two paths are.
 
-use crate::world::Point;
+use crate::world::{Point, wrap_angle as wrap};
 
 /// A pose sampled once per control period.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pose {
+pub struct RobotPose {
     pub position: Point,
     /// rad, counter-clockwise.
     pub heading: f64,
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
 /// Smoothness as the total variation of the heading rate per metre travelled:
 /// `Σ_k |ω_{k+1} − ω_k| / L`, with `ω_k` the heading change over period `k` divided by `dt`
 /// (rad/s per m). A straight line or a constant-rate arc scores 0; every wiggle adds its swing.
 /// Per metre so that paths of different lengths compare.
-pub fn heading_rate_variation(poses: &[Pose], dt: f64) -> f64 {
+pub fn heading_rate_variation(poses: &[RobotPose], dt: f64) -> f64 {
     let rates: Vec<f64> = poses.windows(2).map(|w| wrap(w[1].heading - w[0].heading) / dt).collect();
     let variation: f64 = rates.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
     variation / path_length(poses).max(1e-9)
 }
 
 /// Integrated squared curvature `∫ κ² ds ≈ Σ Δθ² / Δs` over periods that moved (1/m).
-pub fn squared_curvature(poses: &[Pose]) -> f64 {
+pub fn squared_curvature(poses: &[RobotPose]) -> f64 {
     poses
         .windows(2)
         .filter_map(|w| {
@@ -35,7 +31,7 @@ pub fn squared_curvature(poses: &[Pose]) -> f64 {
         .sum()
 }
 
-pub fn path_length(poses: &[Pose]) -> f64 {
+pub fn path_length(poses: &[RobotPose]) -> f64 {
     poses.windows(2).map(|w| w[0].position.distance(w[1].position)).sum()
 }
 
@@ -44,20 +40,7 @@ fn distance_to_polyline(p: Point, path: &[Point]) -> f64 {
     match path {
         [] => f64::INFINITY,
         [only] => p.distance(*only),
-        _ => path
-            .windows(2)
-            .map(|w| {
-                let (a, b) = (w[0], w[1]);
-                let (abx, aby) = (b.x - a.x, b.y - a.y);
-                let len2 = abx * abx + aby * aby;
-                let t = if len2 > 0.0 {
-                    (((p.x - a.x) * abx + (p.y - a.y) * aby) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                p.distance(Point::new(a.x + t * abx, a.y + t * aby))
-            })
-            .fold(f64::INFINITY, f64::min),
+        _ => path.windows(2).map(|w| p.distance_to_segment(w[0], w[1])).fold(f64::INFINITY, f64::min),
     }
 }
 
@@ -73,9 +56,9 @@ pub fn hausdorff(a: &[Point], b: &[Point]) -> f64 {
 mod tests {
     use super::*;
 
-    fn line(n: usize, wiggle: f64) -> Vec<Pose> {
+    fn line(n: usize, wiggle: f64) -> Vec<RobotPose> {
         (0..n)
-            .map(|i| Pose {
+            .map(|i| RobotPose {
                 position: Point::new(0.01 * i as f64, 0.0),
                 heading: if i % 2 == 0 { wiggle } else { -wiggle },
             })

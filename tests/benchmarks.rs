@@ -10,7 +10,7 @@ use neurofuzzy_nav::bench::{Record, Status, Summary};
 use neurofuzzy_nav::generate::{self, Kind};
 use neurofuzzy_nav::planner::{self, PlanError, PlannerConfig};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::world::{Motion, Obstacle, Point, World};
+use neurofuzzy_nav::world::{Motion, Obstacle, Point, World, polyline_length};
 use support::{nfnav, repo, world_from};
 
 fn fixture(name: &str) -> std::path::PathBuf {
@@ -44,7 +44,7 @@ fn barn_worlds_are_imported_exactly() {
     // run.py's path length for world 0: start, 43 cells (one repeated), goal.
     assert_eq!(w.reference_path.len(), 44);
     assert_eq!(w.reference_path[1], Point::new(-0.675, 5.075));
-    assert!((barn::length(&w.reference_path) - 13.592297899509818).abs() < 1e-6);
+    assert!((polyline_length(&w.reference_path) - 13.592297899509818).abs() < 1e-6);
 
     let w7 = barn::import(&fixture("world_7.world"), None).unwrap();
     assert_eq!(circles(&w7).len(), 207);
@@ -55,7 +55,7 @@ fn barn_worlds_are_imported_exactly() {
     // Our robot's disc is half a Jackal: its optimal path into the 1 m disc is shorter than
     // BARN's (grid path to the goal point), and longer than the straight 9 m.
     let plan = planner::shortest_path(&w, &PlannerConfig::default()).unwrap();
-    assert!(plan.length > 9.0 && plan.length < barn::length(&w.reference_path), "{}", plan.length);
+    assert!(plan.length > 9.0 && plan.length < polyline_length(&w.reference_path), "{}", plan.length);
 }
 
 #[test]

@@ -12,7 +12,7 @@ use neurofuzzy_nav::learn::{self, Dataset, Ordering, TrainConfig};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, SupervisorConfig, demonstrate, record_inputs};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
-use neurofuzzy_nav::trajectory::{self, Pose};
+use neurofuzzy_nav::trajectory::{self, RobotPose};
 use neurofuzzy_nav::world::{Point, World};
 
 fn training_world() -> World {
@@ -29,7 +29,7 @@ fn demonstration() -> &'static (Dataset, Outcome) {
 
 struct Run {
     outcome: Outcome,
-    poses: Vec<Pose>,
+    poses: Vec<RobotPose>,
     path: Vec<Point>,
 }
 

@@ -3,6 +3,7 @@
 //! runs are deterministic. All assertions are on the simulated world's outcome.
 
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
+use neurofuzzy_nav::nav::channels::MEMORY_STATE;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
@@ -74,11 +75,14 @@ fn assert_memory_is_what_escapes(name: &str) {
         assert!(!without.reached, "{name} with {label}: reached without memory: {without:?}");
         assert!(without.dead_cycle, "{name} with {label}: dead-cycle indicator did not fire: {without:?}");
         assert_eq!(without.time_s, world(name).time_limit);
-        assert!(rec.samples.iter().all(|s| s.memory_state == 0));
+        assert!(rec.snapshots.iter().all(|s| s.value(&MEMORY_STATE) == Some(0.0)));
         let (with, rec) = run(name, rules, true);
         assert!(with.reached && !with.dead_cycle, "{name} with {label}: {with:?}");
         // It escaped by using states 1/2, and ended in state 0 heading for the real target.
-        assert!(rec.samples.iter().any(|s| s.memory_state != 0), "{name} with {label}: memory never engaged");
+        assert!(
+            rec.snapshots.iter().any(|s| s.value(&MEMORY_STATE) != Some(0.0)),
+            "{name} with {label}: memory never engaged"
+        );
     }
 }
 
@@ -97,8 +101,8 @@ fn two_runs_give_identical_trajectories() {
     let (a, ra) = run("moving_obstacles", RuleBase::paper_all(), true);
     let (b, rb) = run("moving_obstacles", RuleBase::paper_all(), true);
     assert_eq!(a, b);
-    assert_eq!(ra.samples.len(), rb.samples.len());
-    for (x, y) in ra.samples.iter().zip(&rb.samples) {
+    assert_eq!(ra.snapshots.len(), rb.snapshots.len());
+    for (x, y) in ra.snapshots.iter().zip(&rb.snapshots) {
         assert_eq!(x.robot.position.x.to_bits(), y.robot.position.x.to_bits());
         assert_eq!(x.robot.position.y.to_bits(), y.robot.position.y.to_bits());
         assert_eq!(x.robot.heading.to_bits(), y.robot.heading.to_bits());

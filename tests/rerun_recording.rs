@@ -1,46 +1,64 @@
-//! A short run recorded to an `.rrd` file, read back with Rerun's own decoder: the entity paths
-//! are there, and each per-period entity has one sample per control period on `sim_time`.
+//! Recordings read back with Rerun's own decoder: every entity and sample is there, the static
+//! world comes before any per-period data, every 2D view of the layout draws the obstacles, and
+//! the entity count does not grow with the run's length.
+
+mod support;
+
+#[path = "../examples/dynamic_target.rs"]
+mod dynamic_target;
+#[path = "../examples/u_trap.rs"]
+mod u_trap;
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
-use neurofuzzy_nav::rerun_log::{self, RerunLogger, TRAIL_PIECE};
-use neurofuzzy_nav::ron_file::RonFile;
+use neurofuzzy_nav::rerun_log::{self, Layout, RerunLogger, TRAIL_EVERY, ViewKind};
 use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
-use neurofuzzy_nav::world::World;
+use re_chunk::Chunk;
 use re_log_types::{LogMsg, StoreKind};
 
-#[test]
-fn a_recording_reads_back_with_every_entity_and_sample() {
-    let world =
-        World::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/moving_obstacles.ron").as_ref()).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("short.rrd");
-    let seconds = 8.0;
+/// The recording's chunks (not the blueprint's), in file order.
+fn chunks(path: &Path) -> Vec<Chunk> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let mut out = Vec::new();
+    for msg in re_log_encoding::DecoderApp::decode_eager(file).unwrap() {
+        if let LogMsg::ArrowMsg(store, arrow) = msg.unwrap()
+            && store.kind() == StoreKind::Recording
+        {
+            out.push(Chunk::from_arrow_msg(&arrow).unwrap());
+        }
+    }
+    out
+}
+
+fn record(world: &str, seconds: f64, path: &Path) {
+    let world = support::world(world);
     let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
-    let mut logger = RerunLogger::new(rerun_log::save_to(&path, "test").unwrap());
+    let mut logger = RerunLogger::new(rerun_log::save_to(path, "test").unwrap());
     let mut sim =
         Simulation::new(&world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
     sim.run(&mut [&mut nav as &mut dyn Plugin, &mut logger]);
     logger.finish().unwrap();
+}
+
+#[test]
+fn a_recording_reads_back_with_every_entity_and_sample() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("short.rrd");
+    let seconds = 8.0;
+    record("moving_obstacles", seconds, &path);
     let periods = (seconds / 0.1).round() as usize;
 
-    // Rows on the sim_time timeline, per entity, in the recording (not the blueprint).
-    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    // Rows on the sim_time timeline, per entity.
     let mut rows: BTreeMap<String, usize> = BTreeMap::new();
     let mut statics: BTreeMap<String, usize> = BTreeMap::new();
-    for msg in re_log_encoding::DecoderApp::decode_eager(file).unwrap() {
-        if let LogMsg::ArrowMsg(store, arrow) = msg.unwrap() {
-            if store.kind() != StoreKind::Recording {
-                continue;
-            }
-            let chunk = re_chunk::Chunk::from_arrow_msg(&arrow).unwrap();
-            let entity = chunk.entity_path().to_string();
-            match chunk.timelines().get(&"sim_time".into()) {
-                Some(t) => *rows.entry(entity).or_default() += t.num_rows(),
-                None => *statics.entry(entity).or_default() += chunk.num_rows(),
-            }
+    for chunk in chunks(&path) {
+        let entity = chunk.entity_path().to_string();
+        match chunk.timelines().get(&"sim_time".into()) {
+            Some(t) => *rows.entry(entity).or_default() += t.num_rows(),
+            None => *statics.entry(entity).or_default() += chunk.num_rows(),
         }
     }
     for entity in [
@@ -61,16 +79,80 @@ fn a_recording_reads_back_with_every_entity_and_sample() {
     ] {
         assert_eq!(rows.get(entity), Some(&periods), "{entity}: {rows:?}");
     }
-    // The trail's first piece is re-logged every few periods, not every period.
-    let trail = rows["/world/map/robot/trail/000"];
-    assert!(periods < TRAIL_PIECE && trail == periods.div_ceil(rerun_log::TRAIL_EVERY), "{trail}");
+    // The recent trail is re-logged every few periods, not every period; no roll-over yet.
+    let trail = rows["/world/map/robot/trail/recent"];
+    assert_eq!(trail, periods.div_ceil(TRAIL_EVERY), "{trail}");
+    assert!(!rows.contains_key("/world/map/robot/trail/past"));
     for entity in [
         "/world/map/obstacles",
         "/world/map/movers/1",
         "/world/map/robot/path",
         "/world/map",
         "/plots/wheel_speed/left_cmd",
+        "/plots/inputs/d_left",
     ] {
         assert!(statics.contains_key(entity), "static {entity} missing: {statics:?}");
     }
+}
+
+#[test]
+fn the_entity_count_does_not_grow_with_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let entities = |seconds: f64| {
+        let path = dir.path().join(format!("{seconds}.rrd"));
+        record("u_trap", seconds, &path);
+        chunks(&path).iter().map(|c| c.entity_path().to_string()).collect::<std::collections::BTreeSet<_>>()
+    };
+    let (short, long) = (entities(60.0), entities(600.0));
+    // Both runs have rolled their trails over (a piece is 10 s); ten times longer adds nothing but
+    // D_m, which only has values once the state memory engages (around 330 s here).
+    for e in ["/world/map/robot/trail/past", "/world/map/robot/trail/recent", "/world/map/target/trail/past"]
+    {
+        assert!(short.contains(e) && long.contains(e), "{e}");
+    }
+    let added: Vec<_> = long.difference(&short).collect();
+    assert_eq!(added, ["/plots/memory/d_m"], "{added:?}");
+    assert!(short.is_subset(&long));
+}
+
+/// For every 2D view of `layout`: the obstacles under its origin are in the recording, static,
+/// and ahead of every per-period chunk under that origin (so a viewer still reading the file
+/// draws them), and the view's query (`$origin/**`) includes them.
+fn assert_every_map_draws_its_obstacles(layout: &Layout, path: &Path) {
+    let chunks = chunks(path);
+    let maps: Vec<_> = layout.views().into_iter().filter(|v| v.kind == ViewKind::Map).collect();
+    assert!(!maps.is_empty());
+    for view in maps {
+        let origin = format!("/{}", view.origin);
+        let obstacles = format!("{origin}/map/obstacles");
+        let at = chunks
+            .iter()
+            .position(|c| c.entity_path().to_string() == obstacles)
+            .unwrap_or_else(|| panic!("{}: no {obstacles}", view.name));
+        let chunk = &chunks[at];
+        assert!(chunk.is_static(), "{obstacles} is static");
+        assert!(chunk.num_rows() == 1 && chunk.components().iter().count() >= 1, "{obstacles}: geometry");
+        let first_temporal = chunks
+            .iter()
+            .position(|c| !c.is_static() && c.entity_path().to_string().starts_with(&origin))
+            .unwrap_or(usize::MAX);
+        assert!(
+            at < first_temporal,
+            "{}: obstacles at chunk {at}, after per-period data at {first_temporal}",
+            view.name
+        );
+        assert!(obstacles.starts_with(&format!("{origin}/")), "under the view's origin");
+    }
+}
+
+#[test]
+fn every_view_of_each_example_draws_the_obstacles() {
+    let dir = tempfile::tempdir().unwrap();
+    let trap = dir.path().join("u_trap.rrd");
+    let outcomes = u_trap::record(&trap).unwrap();
+    assert!(outcomes[0].reached && !outcomes[1].reached);
+    assert_every_map_draws_its_obstacles(&u_trap::layout(), &trap);
+    let fig14 = dir.path().join("dynamic_target.rrd");
+    assert!(dynamic_target::record(&fig14).unwrap().0.reached);
+    assert_every_map_draws_its_obstacles(&dynamic_target::layout(), &fig14);
 }

@@ -155,7 +155,7 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
             Err(e) => return Err(format!("unsolvable: {e}")),
         }
         if !world.reference_path.is_empty() {
-            record.reference_length_m = Some(crate::barn::length(&world.reference_path));
+            record.reference_length_m = Some(crate::world::polyline_length(&world.reference_path));
         }
         if !world.movers.is_empty() && record.optimal_length_m.is_some() {
             record.optimal_note = Some("optimal path among the static obstacles (movers ignored)".into());

@@ -54,7 +54,7 @@ fn bounds(world: &World, rec: &Recorder) -> (f64, f64, f64, f64) {
     let mut pts: Vec<Point> =
         world.obstacles.iter().flat_map(|o| o.outline(Point::default()).points).collect();
     pts.extend(rec.path());
-    pts.extend(rec.samples.iter().map(|s| s.target));
+    pts.extend(rec.snapshots.iter().map(|s| s.target));
     let (mut x0, mut y0, mut x1, mut y1) =
         (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     for p in pts {
@@ -121,7 +121,7 @@ fn draw_map(
         }))?
         .label("sonar echoes")
         .legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(240, 150, 0).filled()));
-    let target: Vec<(f64, f64)> = rec.samples.iter().map(|s| (s.target.x, s.target.y)).collect();
+    let target: Vec<(f64, f64)> = rec.snapshots.iter().map(|s| (s.target.x, s.target.y)).collect();
     chart
         .draw_series(std::iter::once(PathElement::new(target, RED.stroke_width(2))))?
         .label("target")
@@ -133,7 +133,7 @@ fn draw_map(
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     let s = world.robot.position;
     chart.draw_series(std::iter::once(Circle::new((s.x, s.y), 5, BLUE.filled())))?;
-    if let Some(last) = rec.samples.last() {
+    if let Some(last) = rec.snapshots.last() {
         chart.draw_series(std::iter::once(Circle::new((last.target.x, last.target.y), 6, RED.filled())))?;
     }
     chart
@@ -146,7 +146,7 @@ fn draw_map(
 }
 
 fn draw_speeds(area: &Area<'_>, rec: &Recorder) -> Result<(), Box<dyn std::error::Error>> {
-    let t1 = rec.samples.last().map_or(1.0, |s| s.time.max(1.0));
+    let t1 = rec.snapshots.last().map_or(1.0, |s| s.time.max(1.0));
     let mut chart = ChartBuilder::on(area)
         .caption("wheel speeds", ("sans-serif", 18))
         .margin(15)
@@ -154,8 +154,8 @@ fn draw_speeds(area: &Area<'_>, rec: &Recorder) -> Result<(), Box<dyn std::error
         .y_label_area_size(50)
         .build_cartesian_2d(0.0..t1, -0.16..0.16)?;
     chart.configure_mesh().x_desc("time (s)").y_desc("m/s").draw()?;
-    let series = |f: fn(&neurofuzzy_nav::sim::Sample) -> f64| -> Vec<(f64, f64)> {
-        rec.samples.iter().map(|s| (s.time, f(s))).collect()
+    let series = |f: fn(&neurofuzzy_nav::sim::Snapshot) -> f64| -> Vec<(f64, f64)> {
+        rec.snapshots.iter().map(|s| (s.time, f(s))).collect()
     };
     chart
         .draw_series(LineSeries::new(series(|s| s.odometry.left), BLUE.stroke_width(2)))?

@@ -61,11 +61,7 @@ pub fn run(args: Args) -> CliResult {
         }
     }
     let rec = match &args.rrd {
-        Some(path) => Some(
-            rerun::RecordingStreamBuilder::new("nfnav_train")
-                .with_blueprint(rerun_log::training_blueprint())
-                .save(path)?,
-        ),
+        Some(path) => Some(rerun_log::save_with(path, "nfnav_train", &rerun_log::blueprint::training())?),
         None => None,
     };
     let data = match (&args.data, &args.world) {

@@ -89,7 +89,7 @@ impl CrossingParams {
                 clamp(Point::new(cross.x + nx * half, cross.y + ny * half)),
             );
             let size = self.mover_size.draw(rng);
-            if [start, target].iter().any(|&p| segment_distance(p, a, b) < KEEP_CLEAR + size) {
+            if [start, target].iter().any(|&p| p.distance_to_segment(a, b) < KEEP_CLEAR + size) {
                 continue;
             }
             let (from, to) = if rng.random::<bool>() { (a, b) } else { (b, a) };
@@ -110,7 +110,7 @@ impl CrossingParams {
             let r = rng.random_range(0.2..0.5);
             let away = start.distance(at) > KEEP_CLEAR + r
                 && target.distance(at) > KEEP_CLEAR + r
-                && sweeps.iter().all(|(a, b)| segment_distance(at, *a, *b) > r + 0.9);
+                && sweeps.iter().all(|(a, b)| at.distance_to_segment(*a, *b) > r + 0.9);
             if !away {
                 continue;
             }
@@ -126,10 +126,4 @@ impl CrossingParams {
         }
         Ok(w)
     }
-}
-
-fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    let (abx, aby) = (b.x - a.x, b.y - a.y);
-    let t = (((p.x - a.x) * abx + (p.y - a.y) * aby) / (abx * abx + aby * aby).max(1e-12)).clamp(0.0, 1.0);
-    p.distance(Point::new(a.x + t * abx, a.y + t * aby))
 }

@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::robot::sonar::MAX_RANGE;
-use crate::sim::{SonarGroups, TargetReading};
+use crate::robot::{SonarGroups, TargetReading};
 
 /// The robot's memory state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -2,6 +2,7 @@
 //! memory strategy and a choice of how accelerations become wheel speeds; and the supervisor
 //! that demonstrates a path for training.
 
+pub mod channels;
 pub mod memory;
 pub mod navigator;
 pub mod supervisor;

@@ -4,9 +4,11 @@
 use crate::fuzzy::{Accelerations, Controller, Inputs};
 use crate::learn::{Dataset, Sample};
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation, Telemetry};
+use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation};
+use crate::telemetry::{Channel, Telemetry};
 use crate::world::World;
 
+use super::channels;
 use super::memory::{MemoryConfig, MemoryState, StateMemory};
 use super::wheel_model::WheelSpeedModel;
 
@@ -123,28 +125,22 @@ impl Plugin for Navigator {
 
         let t = &mut *ctx.telemetry;
         publish_io(t, &inputs, &accel);
-        t.set("memory/state", state.number() as f64);
-        t.set("memory/d_m", d_m);
-        t.set("memory/d_c", s.target.distance);
-        t.set_array("rules/strength", &self.strengths);
+        t.set(&channels::MEMORY_STATE, state.number() as f64);
+        t.set(&channels::MEMORY_D_M, d_m);
+        t.set(&channels::MEMORY_D_C, s.target.distance);
+        t.set_array(&channels::RULE_STRENGTHS, &self.strengths);
     }
 }
-
-/// Telemetry names of a controller's inputs and outputs: written by [`publish_io`], read back by
-/// [`InputRecorder`].
-const INPUT_CHANNELS: [&str; 5] =
-    ["inputs/d_left", "inputs/d_front", "inputs/d_right", "inputs/target_bearing", "inputs/speed"];
-const ACCEL_CHANNELS: [&str; 2] = ["accel/left", "accel/right"];
 
 /// Publishes a controller's inputs (SI) and accelerations as telemetry, for loggers and
 /// [`InputRecorder`].
 pub fn publish_io(t: &mut Telemetry, inputs: &Inputs, accel: &Accelerations) {
     let values = [inputs.d_left, inputs.d_front, inputs.d_right, inputs.target_bearing, inputs.speed];
-    for (name, v) in INPUT_CHANNELS.into_iter().zip(values) {
-        t.set(name, v);
+    for (channel, v) in channels::INPUTS.into_iter().zip(values) {
+        t.set(channel, v);
     }
-    t.set(ACCEL_CHANNELS[0], accel.left);
-    t.set(ACCEL_CHANNELS[1], accel.right);
+    t.set(&channels::ACCEL_LEFT, accel.left);
+    t.set(&channels::ACCEL_RIGHT, accel.right);
 }
 
 /// Records what a controller plugin published this period (`inputs/*` and `accel/*`, as the
@@ -158,8 +154,8 @@ pub struct InputRecorder {
 impl Plugin for InputRecorder {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
         let t = &*ctx.telemetry;
-        let get = |name: &str| t.get(name).unwrap_or(f64::NAN);
-        let u = INPUT_CHANNELS.map(get);
+        let get = |channel: &Channel| t.get(channel).unwrap_or(f64::NAN);
+        let u = channels::INPUTS.map(get);
         if u.iter().any(|v| v.is_nan()) {
             return;
         }
@@ -170,7 +166,7 @@ impl Plugin for InputRecorder {
             position: robot.position,
             heading: robot.heading,
             inputs,
-            desired: Accelerations { left: get(ACCEL_CHANNELS[0]), right: get(ACCEL_CHANNELS[1]) },
+            desired: Accelerations { left: get(&channels::ACCEL_LEFT), right: get(&channels::ACCEL_RIGHT) },
         });
     }
 }

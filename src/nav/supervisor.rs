@@ -6,7 +6,7 @@ use crate::fuzzy::Inputs;
 use crate::learn::{Dataset, Sample};
 use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
 use crate::sim::{ControlContext, Outcome, Plugin, SimConfig, SimError, Simulation, WheelCommand};
-use crate::world::{Point, World};
+use crate::world::{Point, World, wrap_angle};
 
 use super::navigator::{publish_io, raw_inputs};
 use super::wheel_model::WheelSpeedModel;
@@ -70,11 +70,7 @@ impl Supervisor {
         // path passing near itself does not make progress jump).
         let (mut best, mut best_d, mut best_t) = (self.segment, f64::INFINITY, 0.0);
         for s in self.segment..(self.segment + 3).min(n - 1) {
-            let (a, b) = (self.path[s], self.path[s + 1]);
-            let ab = Point::new(b.x - a.x, b.y - a.y);
-            let len2 = (ab.x * ab.x + ab.y * ab.y).max(1e-12);
-            let t = (((at.x - a.x) * ab.x + (at.y - a.y) * ab.y) / len2).clamp(0.0, 1.0);
-            let p = Point::new(a.x + t * ab.x, a.y + t * ab.y);
+            let (p, t) = at.project_on_segment(self.path[s], self.path[s + 1]);
             let d = p.distance(at);
             if d < best_d {
                 (best, best_d, best_t) = (s, d, t);
@@ -107,8 +103,7 @@ impl Plugin for Supervisor {
         let goal = self.lookahead_point(robot.position);
         let (dx, dy) = (goal.x - robot.position.x, goal.y - robot.position.y);
         let distance = dx.hypot(dy).max(1e-6);
-        let alpha = (dy.atan2(dx) - robot.heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
+        let alpha = wrap_angle(dy.atan2(dx) - robot.heading);
         // Pure pursuit: curvature 2 sin α / L; slower when the goal is off to the side.
         let speed = self.config.cruise_speed * (0.35 + 0.65 * alpha.cos().max(0.0));
         let omega = speed * 2.0 * alpha.sin() / distance;

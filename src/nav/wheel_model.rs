@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::Accelerations;
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::sim::{Odometry, WheelCommand};
+use crate::robot::{Odometry, WheelCommand};
 
 /// A reading of the paper's accelerations as wheel speeds.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

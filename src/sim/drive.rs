@@ -9,7 +9,7 @@
 
 use rapier2d::prelude::*;
 
-use super::plugin::WheelCommand;
+use crate::robot::WheelCommand;
 use crate::robot::{MAX_WHEEL_SPEED, RobotSpec, WHEEL_BASE};
 
 /// Velocity-motor factor: large makes a stiff servo whose acceleration only the force limit

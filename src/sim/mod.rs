@@ -17,7 +17,6 @@ mod drive;
 pub mod metrics;
 pub mod plugin;
 pub mod recorder;
-pub mod sensors;
 pub mod sonar;
 
 use std::sync::Mutex;
@@ -25,14 +24,16 @@ use std::sync::Mutex;
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::prelude::*;
 
+pub use crate::telemetry::{Channel, Telemetry};
 pub use metrics::{Contact, ContactWith, Outcome};
-pub use plugin::{ConstantSpeeds, ControlContext, Plugin, Scripted, Telemetry, WheelCommand};
-pub use recorder::{Recorder, Sample};
-pub use sensors::{Odometry, Sensors, SonarGroups, TargetReading};
+pub use plugin::{ConstantSpeeds, ControlContext, Plugin, Scripted};
+pub use recorder::{Recorder, Snapshot};
+// The robot's inputs and outputs, which plugins read and write.
+pub use crate::robot::io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 
 use crate::robot::{ROBOT_RADIUS, RobotSpec, WHEEL_BASE};
 use crate::world::geometry::{self, GeometryError, vector};
-use crate::world::{Motion, Point, World};
+use crate::world::{Motion, Point, World, wrap_angle};
 use drive::Drive;
 use metrics::MetricsRecorder;
 
@@ -529,10 +530,4 @@ fn set_kinematic(physics: &mut PhysicsWorld, body: RigidBodyHandle, motion: &Mot
     if let Some(b) = physics.bodies.get_mut(body) {
         b.set_next_kinematic_translation(vector(motion.position(t)));
     }
-}
-
-/// Wraps an angle into (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI { w + std::f64::consts::TAU } else { w }
 }

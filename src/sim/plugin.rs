@@ -3,54 +3,8 @@
 
 use super::Simulation;
 use super::metrics::Outcome;
-
-/// Target wheel speeds, m/s (positive = forward). The drive clamps them to ±0.15 m/s.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct WheelCommand {
-    pub left: f64,
-    pub right: f64,
-}
-
-/// Named values a controller publishes for loggers each control period (scalars and arrays),
-/// so loggers need not know the controller's types.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Telemetry {
-    scalars: Vec<(&'static str, f64)>,
-    arrays: Vec<(&'static str, Vec<f64>)>,
-}
-
-impl Telemetry {
-    pub fn clear(&mut self) {
-        self.scalars.clear();
-        self.arrays.iter_mut().for_each(|(_, v)| v.clear());
-    }
-    /// Publishes (or replaces) a scalar.
-    pub fn set(&mut self, name: &'static str, value: f64) {
-        match self.scalars.iter_mut().find(|(n, _)| *n == name) {
-            Some(slot) => slot.1 = value,
-            None => self.scalars.push((name, value)),
-        }
-    }
-    pub fn get(&self, name: &str) -> Option<f64> {
-        self.scalars.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
-    }
-    /// Publishes (or replaces) an array, reusing its buffer.
-    pub fn set_array(&mut self, name: &'static str, values: &[f64]) {
-        match self.arrays.iter_mut().find(|(n, _)| *n == name) {
-            Some(slot) => {
-                slot.1.clear();
-                slot.1.extend_from_slice(values);
-            }
-            None => self.arrays.push((name, values.to_vec())),
-        }
-    }
-    pub fn array(&self, name: &str) -> Option<&[f64]> {
-        self.arrays.iter().find(|(n, _)| *n == name).map(|(_, v)| v.as_slice()).filter(|v| !v.is_empty())
-    }
-    pub fn scalars(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
-        self.scalars.iter().copied()
-    }
-}
+use crate::robot::WheelCommand;
+use crate::telemetry::Telemetry;
 
 /// What a plugin sees and may change in a control period.
 pub struct ControlContext<'a> {

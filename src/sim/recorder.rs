@@ -3,28 +3,37 @@
 
 use std::fmt::Write;
 
-use super::plugin::{ControlContext, Plugin, WheelCommand};
+use super::plugin::{ControlContext, Plugin};
 use super::{Odometry, RobotState, Simulation};
+use crate::robot::WheelCommand;
+use crate::telemetry::Channel;
 use crate::world::Point;
 
-/// One control period.
+/// The episode in one control period.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Sample {
+pub struct Snapshot {
     pub time: f64,
     pub robot: RobotState,
     pub target: Point,
     pub command: WheelCommand,
     pub odometry: Odometry,
     pub sonar: [f64; 9],
-    /// Memory state published by the navigator (0 when there is none).
-    pub memory_state: u8,
+    /// Every scalar the controller published this period.
+    pub telemetry: Vec<(&'static Channel, f64)>,
 }
 
-/// Records a [`Sample`] every control period, after the plugins before it in the list have
+impl Snapshot {
+    /// The value published on `channel` this period.
+    pub fn value(&self, channel: &Channel) -> Option<f64> {
+        self.telemetry.iter().find(|(c, _)| c.name == channel.name).map(|(_, v)| *v)
+    }
+}
+
+/// Records a [`Snapshot`] every control period, after the plugins before it in the list have
 /// commanded the wheels.
 #[derive(Clone, Debug, Default)]
 pub struct Recorder {
-    pub samples: Vec<Sample>,
+    pub snapshots: Vec<Snapshot>,
 }
 
 impl Recorder {
@@ -34,14 +43,14 @@ impl Recorder {
 
     /// The robot's path, one point per control period.
     pub fn path(&self) -> Vec<Point> {
-        self.samples.iter().map(|s| s.robot.position).collect()
+        self.snapshots.iter().map(|s| s.robot.position).collect()
     }
 
     /// The robot's pose each control period (for [`crate::trajectory`]'s measures).
-    pub fn poses(&self) -> Vec<crate::trajectory::Pose> {
-        self.samples
+    pub fn poses(&self) -> Vec<crate::trajectory::RobotPose> {
+        self.snapshots
             .iter()
-            .map(|s| crate::trajectory::Pose { position: s.robot.position, heading: s.robot.heading })
+            .map(|s| crate::trajectory::RobotPose { position: s.robot.position, heading: s.robot.heading })
             .collect()
     }
 
@@ -49,27 +58,33 @@ impl Recorder {
     pub fn echo_points(&self) -> Vec<Point> {
         use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
         let mut out = Vec::new();
-        for s in &self.samples {
+        for s in &self.snapshots {
             for (i, &d) in s.sonar.iter().enumerate() {
                 if d < MAX_RANGE {
                     let a = s.robot.heading + ANGLES_DEG[i].to_radians();
-                    let r = RING_RADIUS + d;
-                    out.push(Point::new(s.robot.position.x + r * a.cos(), s.robot.position.y + r * a.sin()));
+                    out.push(s.robot.position + Point::from_angle(a) * (RING_RADIUS + d));
                 }
             }
         }
         out
     }
 
-    /// CSV with a header: time, pose, target, commanded and measured wheel speeds, memory state.
+    /// CSV with a header: time, pose, target, commanded and measured wheel speeds, then every
+    /// telemetry channel (named `group_name_unit`).
     pub fn to_csv(&self) -> String {
         let mut s = String::from(
-            "time_s,x_m,y_m,heading_rad,target_x_m,target_y_m,cmd_left_mps,cmd_right_mps,odo_left_mps,odo_right_mps,memory_state\n",
+            "time_s,x_m,y_m,heading_rad,target_x_m,target_y_m,cmd_left_mps,cmd_right_mps,odo_left_mps,odo_right_mps",
         );
-        for r in &self.samples {
-            let _ = writeln!(
+        let channels: Vec<&Channel> =
+            self.snapshots.first().map_or(Vec::new(), |f| f.telemetry.iter().map(|(c, _)| *c).collect());
+        for c in &channels {
+            let _ = write!(s, ",{}", column_name(c));
+        }
+        s.push('\n');
+        for r in &self.snapshots {
+            let _ = write!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{}",
                 r.time,
                 r.robot.position.x,
                 r.robot.position.y,
@@ -80,24 +95,41 @@ impl Recorder {
                 r.command.right,
                 r.odometry.left,
                 r.odometry.right,
-                r.memory_state
             );
+            for c in &channels {
+                s.push(',');
+                if let Some(v) = r.value(c) {
+                    let _ = write!(s, "{v}");
+                }
+            }
+            s.push('\n');
         }
         s
     }
 }
 
+/// `memory/state` → `memory_state`; `inputs/d_left` (m) → `inputs_d_left_m`.
+fn column_name(c: &Channel) -> String {
+    let unit = match c.unit {
+        "" => String::new(),
+        "m/s" => "_mps".into(),
+        "m/s²" => "_mps2".into(),
+        u => format!("_{u}"),
+    };
+    format!("{}{unit}", c.name.replace('/', "_"))
+}
+
 impl Plugin for Recorder {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
         let sim: &Simulation = ctx.sim;
-        self.samples.push(Sample {
+        self.snapshots.push(Snapshot {
             time: sim.time(),
             robot: sim.robot(),
             target: sim.target_position(),
             command: *ctx.command,
             odometry: sim.sensors().odometry,
             sonar: sim.sensors().sonar,
-            memory_state: ctx.telemetry.get("memory/state").unwrap_or(0.0) as u8,
+            telemetry: ctx.telemetry.scalars().collect(),
         });
     }
 }

@@ -51,8 +51,7 @@ pub fn sector_aabb(s: &SonarRay) -> Aabb {
     // The arc bulges past its end points where it crosses a coordinate axis direction.
     for k in -4..=4 {
         let a = k as Real * std::f32::consts::FRAC_PI_2;
-        let d = (a - s.angle + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
-        if d.abs() <= half {
+        if (crate::world::wrap_angle((a - s.angle) as f64).abs() as Real) <= half {
             add(s.origin + dir(a) * range);
         }
     }

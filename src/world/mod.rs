@@ -23,66 +23,20 @@
 //! ```
 
 mod checked;
-pub mod geometry;
+pub(crate) mod geometry;
 mod locate;
-pub mod motion;
+mod motion;
+mod point;
 mod validate;
 
-use std::fmt;
-
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 pub use motion::{Motion, Repeat};
+pub use point::{Point, polyline_length, wrap_angle};
 pub use validate::WorldError;
 
 use crate::ron_file::RonFile;
 use checked::{at_least_three, at_least_two, finite, positive, positive_pair};
-
-/// A point or vector in the world frame, m. Written `(x, y)` in files; NaN and infinities are
-/// rejected where they are parsed.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Point {
-    pub x: f64,
-    pub y: f64,
-}
-
-impl Point {
-    pub const fn new(x: f64, y: f64) -> Self {
-        Point { x, y }
-    }
-    pub fn distance(self, o: Point) -> f64 {
-        (self.x - o.x).hypot(self.y - o.y)
-    }
-    pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
-    }
-    pub fn lerp(self, o: Point, t: f64) -> Point {
-        Point::new(self.x + (o.x - self.x) * t, self.y + (o.y - self.y) * t)
-    }
-}
-
-impl fmt::Display for Point {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "({}, {})", self.x, self.y)
-    }
-}
-
-impl Serialize for Point {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        (self.x, self.y).serialize(s)
-    }
-}
-
-impl<'de> Deserialize<'de> for Point {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (x, y) = <(f64, f64)>::deserialize(d)?;
-        if x.is_finite() && y.is_finite() {
-            Ok(Point { x, y })
-        } else {
-            Err(serde::de::Error::custom(format!("expected a point of finite numbers, found ({x}, {y})")))
-        }
-    }
-}
 
 /// A static obstacle, or a mover's shape in the mover's own frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

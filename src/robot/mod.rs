@@ -1,4 +1,9 @@
-//! The paper's robot (Section III): geometry, sonar ring and the physical parameters of its drive.
+//! The paper's robot (Section III): geometry, sonar ring and the physical parameters of its drive,
+//! and its inputs and outputs ([`io`]), which the navigation algorithms use without the simulator.
+
+pub mod io;
+
+pub use io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 
 /// Plate diameter 0.25 m.
 pub const ROBOT_RADIUS: f64 = 0.125;

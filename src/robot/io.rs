@@ -1,7 +1,15 @@
-//! What the robot senses each control period: nine sonars (and their three groups), the target
-//! sensor and the odometer. All readings come from the simulated world.
+//! The robot's inputs and outputs as a navigation algorithm sees them, on a real robot or in the
+//! simulator: each control period nine sonar readings (and their three groups), the target
+//! sensor and the odometer in; wheel-speed commands out.
 
-use crate::robot::sonar::{FRONT_GROUP, LEFT_GROUP, RIGHT_GROUP};
+use super::sonar::{FRONT_GROUP, LEFT_GROUP, RIGHT_GROUP};
+
+/// Target wheel speeds, m/s (positive = forward). The drive clamps them to ±0.15 m/s.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct WheelCommand {
+    pub left: f64,
+    pub right: f64,
+}
 
 /// The three sonar groups of the paper, each the minimum of its three sensors, m.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -28,8 +36,8 @@ pub struct TargetReading {
     pub bearing: f64,
 }
 
-/// Wheel speeds measured on the simulated body (ground speed at each wheel's contact point along
-/// the heading), m/s.
+/// Wheel speeds from the odometer (in the simulator: the ground speed at each wheel's contact
+/// point along the heading), m/s.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Odometry {
     pub left: f64,

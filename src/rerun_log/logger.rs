@@ -1,0 +1,233 @@
+//! The logging plugin: the static world once, then each period's numbers into a batch for the
+//! encoder thread.
+
+use std::sync::mpsc;
+use std::thread::JoinHandle;
+
+use rerun::{Color, RecordingStream};
+
+use super::batch::Batch;
+use super::encoder::Encoder;
+use super::{
+    FLUSH_EVERY, RerunError, TIMELINE, WHEEL_LEFT_CMD, WHEEL_LEFT_MEASURED, WHEEL_RIGHT_CMD,
+    WHEEL_RIGHT_MEASURED, robot_color, target_color,
+};
+use crate::nav::channels::RULE_STRENGTHS;
+use crate::robot::ROBOT_RADIUS;
+use crate::sim::{ControlContext, Outcome, Plugin, Simulation};
+use crate::world::Point;
+
+/// The logging plugin. Attach it after the controller so it sees this period's command and
+/// telemetry. Logging errors are kept (the first one) rather than stopping the simulation.
+pub struct RerunLogger {
+    rec: RecordingStream,
+    /// Prefix of every entity path ("" for one robot; e.g. "no_memory/" to put two runs in one
+    /// recording side by side).
+    prefix: String,
+    batch: Batch,
+    encoder: Option<EncoderThread>,
+    full_path: Vec<[f32; 2]>,
+    error: Option<RerunError>,
+}
+
+/// The channel to the encoder thread and the thread itself (which returns its first error).
+type EncoderThread = (mpsc::Sender<Batch>, JoinHandle<Result<(), RerunError>>);
+
+fn xy(p: Point) -> [f32; 2] {
+    [p.x as f32, p.y as f32]
+}
+
+impl RerunLogger {
+    pub fn new(rec: RecordingStream) -> Self {
+        Self::with_prefix(rec, "")
+    }
+
+    /// Logs under `prefix` (e.g. `"memory_off/"`), so several runs share one recording.
+    pub fn with_prefix(rec: RecordingStream, prefix: &str) -> Self {
+        RerunLogger {
+            rec,
+            prefix: prefix.to_string(),
+            batch: Batch::default(),
+            encoder: None,
+            full_path: Vec::new(),
+            error: None,
+        }
+    }
+
+    /// The first logging error, if any happened.
+    pub fn error(&self) -> Option<&RerunError> {
+        self.error.as_ref()
+    }
+
+    /// Sends what is buffered, waits for the encoder thread, flushes everything to the sink and
+    /// reports the first error.
+    pub fn finish(mut self) -> Result<(), Box<dyn std::error::Error>> {
+        let r = self.stop_encoder();
+        self.keep(r);
+        if let Some(e) = self.error.take() {
+            return Err(e.into());
+        }
+        self.rec.flush_blocking()?;
+        Ok(())
+    }
+
+    fn path(&self, p: &str) -> String {
+        format!("{}{p}", self.prefix)
+    }
+
+    fn keep(&mut self, r: Result<(), RerunError>) {
+        if let (Err(e), None) = (r, &self.error) {
+            self.error = Some(e);
+        }
+    }
+
+    /// Hands the buffered periods to the encoder thread (started on first use).
+    fn hand_over(&mut self) {
+        if self.batch.len() == 0 {
+            return;
+        }
+        let batch = std::mem::take(&mut self.batch);
+        if self.encoder.is_none() {
+            let (tx, rx) = mpsc::channel::<Batch>();
+            let mut encoder = Encoder::new(self.rec.clone(), self.prefix.clone());
+            let spawned = std::thread::Builder::new().name("rerun_log encoder".into()).spawn(move || {
+                for batch in rx {
+                    encoder.send(batch)?;
+                }
+                Ok::<(), RerunError>(())
+            });
+            match spawned {
+                Ok(handle) => self.encoder = Some((tx, handle)),
+                Err(err) => {
+                    let name = "rerun_log encoder".into();
+                    return self.keep(Err(rerun::RecordingStreamError::SpawnThread { name, err }.into()));
+                }
+            }
+        }
+        if let Some((tx, _)) = &self.encoder {
+            // A send fails only if the thread has ended, i.e. with an error that join reports.
+            let _ = tx.send(batch);
+        }
+    }
+
+    /// Sends the rest and waits for the encoder thread; returns its first error.
+    fn stop_encoder(&mut self) -> Result<(), RerunError> {
+        self.hand_over();
+        match self.encoder.take() {
+            Some((tx, handle)) => {
+                drop(tx);
+                handle.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// The world's static geometry and the entities' fixed looks, flushed to the sink before any
+    /// per-period data: a viewer reading the file draws the obstacles from the first period on
+    /// (left in the SDK's batcher, they reached the file after the whole run's data, and a
+    /// viewer still loading a long recording showed none).
+    fn log_static_world(&mut self, sim: &Simulation) -> Result<(), RerunError> {
+        let world = sim.world();
+        // Rerun's 2D views draw y downwards (image convention); flip the map so that the world's
+        // y axis (counter-clockwise angles) points up on screen.
+        self.rec.log_static(self.path("world/map"), &rerun::Transform3D::from_scale([1.0, -1.0, 1.0]))?;
+        let outlines: Vec<_> = world.obstacles.iter().map(|o| o.outline(Point::default())).collect();
+        let strips: Vec<Vec<[f32; 2]>> =
+            outlines.iter().map(|o| o.points.iter().map(|&p| xy(p)).collect()).collect();
+        let radii: Vec<f32> = outlines.iter().map(|o| (o.half_width as f32).max(0.02)).collect();
+        self.rec.log_static(
+            self.path("world/map/obstacles"),
+            &rerun::LineStrips2D::new(strips).with_radii(radii).with_colors([Color::from_rgb(210, 210, 210)]),
+        )?;
+        let r = ROBOT_RADIUS as f32;
+        self.rec.log_static(
+            self.path("world/map/robot/footprint"),
+            &rerun::Ellipses2D::update_fields().with_half_sizes([[r, r]]).with_colors([robot_color()]),
+        )?;
+        self.rec.log_static(
+            self.path("world/map/robot/heading"),
+            &rerun::Arrows2D::update_fields().with_colors([robot_color()]),
+        )?;
+        self.rec.log_static(
+            self.path("world/map/target"),
+            &rerun::Points2D::update_fields().with_colors([target_color()]).with_radii([0.12]),
+        )?;
+        // Movers only translate: each outline is logged once in its own frame, and each period
+        // only moves that frame.
+        for (i, m) in world.movers.iter().enumerate() {
+            let outline = m.shape.outline(Point::default());
+            self.rec.log_static(
+                self.path(&format!("world/map/movers/{i}")),
+                &rerun::LineStrips2D::new([outline.points.into_iter().map(xy).collect::<Vec<_>>()])
+                    .with_colors([Color::from_rgb(150, 60, 200)]),
+            )?;
+        }
+        if !world.expert_path.is_empty() {
+            let pts: Vec<[f32; 2]> = world.expert_path.iter().map(|&p| xy(p)).collect();
+            self.rec.log_static(
+                self.path("world/map/expert_path"),
+                &rerun::LineStrips2D::new([pts]).with_colors([Color::from_rgb(40, 170, 80)]),
+            )?;
+        }
+        Ok(self.rec.flush_blocking()?)
+    }
+
+    /// Copies this period's numbers; nothing is built or sent here.
+    fn record_period(&mut self, ctx: &ControlContext<'_>) {
+        let sim = ctx.sim;
+        let t = sim.time();
+        let robot = sim.robot();
+        let b = &mut self.batch;
+        b.times.push(t);
+        b.steps.push(sim.step_count() as i64);
+        b.poses.push([robot.position.x, robot.position.y, robot.heading]);
+        b.sonar.push(sim.sensors().sonar);
+        b.targets.push(xy(sim.target_position()));
+        b.mover_count = sim.world().movers.len();
+        b.movers.extend(sim.mover_positions().map(|at| [at.x as f32, at.y as f32, 0.0]));
+        let (cmd, odo) = (*ctx.command, sim.sensors().odometry);
+        for (channel, v) in [
+            (&WHEEL_LEFT_CMD, cmd.left),
+            (&WHEEL_RIGHT_CMD, cmd.right),
+            (&WHEEL_LEFT_MEASURED, odo.left),
+            (&WHEEL_RIGHT_MEASURED, odo.right),
+        ] {
+            b.push_series(channel, t, v);
+        }
+        for (channel, v) in ctx.telemetry.scalars() {
+            b.push_series(channel, t, v);
+        }
+        b.push_strengths(ctx.telemetry.array(&RULE_STRENGTHS));
+        self.full_path.push(xy(robot.position));
+        if b.len() >= FLUSH_EVERY {
+            self.hand_over();
+        }
+    }
+}
+
+impl Plugin for RerunLogger {
+    fn on_start(&mut self, sim: &Simulation) {
+        let r = self.log_static_world(sim);
+        self.keep(r);
+    }
+
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        self.record_period(ctx);
+    }
+
+    fn on_finish(&mut self, sim: &Simulation, outcome: &Outcome) {
+        let r = self.stop_encoder();
+        self.keep(r);
+        self.rec.set_duration_secs(TIMELINE, sim.time());
+        self.full_path.push(xy(sim.robot().position));
+        let path = std::mem::take(&mut self.full_path);
+        let r = self
+            .rec
+            .log_static(
+                self.path("world/map/robot/path"),
+                &rerun::LineStrips2D::new([path]).with_colors([robot_color()]),
+            )
+            .and_then(|()| self.rec.log(self.path("outcome"), &rerun::TextLog::new(outcome.summary())));
+        self.keep(r.map_err(RerunError::from));
+    }
+}

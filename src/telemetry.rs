@@ -1,0 +1,95 @@
+//! What a controller publishes each control period for loggers and recorders: named values on
+//! channels. A channel says once what it carries (its name, a label, a unit), and writers and
+//! readers share that one definition; the simulator passes telemetry on without knowing any
+//! channel.
+
+/// A telemetry channel: where a value goes and what it means.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Channel {
+    /// A path, `group/name` (the logger plots `inputs/d_left` under `plots/inputs/d_left`).
+    pub name: &'static str,
+    /// A short label for legends, e.g. `d_l`.
+    pub label: &'static str,
+    /// The SI unit of the values ("" for none).
+    pub unit: &'static str,
+    /// A colour for plots (sRGB).
+    pub color: [u8; 3],
+}
+
+impl Channel {
+    /// The group of the channel (the part of its name before the first `/`).
+    pub fn group(&self) -> &'static str {
+        self.name.split_once('/').map_or(self.name, |(g, _)| g)
+    }
+}
+
+/// The values published in one control period: scalars and arrays, by channel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Telemetry {
+    scalars: Vec<(&'static Channel, f64)>,
+    arrays: Vec<(&'static Channel, Vec<f64>)>,
+}
+
+impl Telemetry {
+    /// Forgets the values (keeping the arrays' buffers).
+    pub fn clear(&mut self) {
+        self.scalars.clear();
+        self.arrays.iter_mut().for_each(|(_, v)| v.clear());
+    }
+    /// Publishes (or replaces) a scalar.
+    pub fn set(&mut self, channel: &'static Channel, value: f64) {
+        match self.scalars.iter_mut().find(|(c, _)| c.name == channel.name) {
+            Some(slot) => slot.1 = value,
+            None => self.scalars.push((channel, value)),
+        }
+    }
+    /// The scalar published on `channel` this period.
+    pub fn get(&self, channel: &Channel) -> Option<f64> {
+        self.scalars.iter().find(|(c, _)| c.name == channel.name).map(|(_, v)| *v)
+    }
+    /// Publishes (or replaces) an array, reusing its buffer.
+    pub fn set_array(&mut self, channel: &'static Channel, values: &[f64]) {
+        match self.arrays.iter_mut().find(|(c, _)| c.name == channel.name) {
+            Some(slot) => {
+                slot.1.clear();
+                slot.1.extend_from_slice(values);
+            }
+            None => self.arrays.push((channel, values.to_vec())),
+        }
+    }
+    /// The array published on `channel` this period (none if empty).
+    pub fn array(&self, channel: &Channel) -> Option<&[f64]> {
+        self.arrays
+            .iter()
+            .find(|(c, _)| c.name == channel.name)
+            .map(|(_, v)| v.as_slice())
+            .filter(|v| !v.is_empty())
+    }
+    /// Every scalar of this period, in the order first published.
+    pub fn scalars(&self) -> impl Iterator<Item = (&'static Channel, f64)> + '_ {
+        self.scalars.iter().copied()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const A: Channel = Channel { name: "g/a", label: "a", unit: "m", color: [0, 0, 0] };
+    const B: Channel = Channel { name: "g/b", label: "b", unit: "", color: [0, 0, 0] };
+
+    #[test]
+    fn values_are_kept_by_channel_and_cleared() {
+        let mut t = Telemetry::default();
+        t.set(&A, 1.0);
+        t.set(&B, 2.0);
+        t.set(&A, 3.0);
+        assert_eq!(t.get(&A), Some(3.0));
+        assert_eq!(t.scalars().map(|(c, v)| (c.name, v)).collect::<Vec<_>>(), [("g/a", 3.0), ("g/b", 2.0)]);
+        t.set_array(&B, &[1.0, 2.0]);
+        assert_eq!(t.array(&B), Some(&[1.0, 2.0][..]));
+        t.clear();
+        assert_eq!((t.get(&A), t.array(&B)), (None, None));
+        assert_eq!(A.group(), "g");
+    }
+}
