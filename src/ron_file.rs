@@ -117,30 +117,38 @@ pub trait RonFile: Serialize + DeserializeOwned {
 #[serde(transparent)]
 pub struct Finite(pub f64);
 
-impl<'de> Deserialize<'de> for Finite {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = f64::deserialize(d)?;
-        if v.is_finite() {
-            Ok(Finite(v))
-        } else {
-            Err(serde::de::Error::custom(format!("expected a finite number, found {v}")))
-        }
-    }
-}
-
 /// A finite `f64` strictly greater than zero; rejected where it is parsed.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Serialize)]
 #[serde(transparent)]
 pub struct Positive(pub f64);
 
+impl Finite {
+    /// The check, also for values built in code: `v`, or what is wrong with it.
+    pub fn check(v: f64) -> Result<f64, String> {
+        if v.is_finite() { Ok(v) } else { Err(format!("expected a finite number, found {v}")) }
+    }
+}
+
+impl Positive {
+    /// The check, also for values built in code: `v`, or what is wrong with it.
+    pub fn check(v: f64) -> Result<f64, String> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("expected a finite number greater than 0, found {v}"))
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Finite {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Finite::check(f64::deserialize(d)?).map(Finite).map_err(serde::de::Error::custom)
+    }
+}
+
 impl<'de> Deserialize<'de> for Positive {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = f64::deserialize(d)?;
-        if v.is_finite() && v > 0.0 {
-            Ok(Positive(v))
-        } else {
-            Err(serde::de::Error::custom(format!("expected a finite number greater than 0, found {v}")))
-        }
+        Positive::check(f64::deserialize(d)?).map(Positive).map_err(serde::de::Error::custom)
     }
 }
 

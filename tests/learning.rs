@@ -8,7 +8,7 @@ use neurofuzzy_nav::fuzzy::params::TUNABLE;
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
 use neurofuzzy_nav::learn::gradient::{RuleIndex, sample_gradient};
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
-use neurofuzzy_nav::learn::{self, Dataset, Ordering, TrainConfig};
+use neurofuzzy_nav::learn::{self, CentreOrder, Dataset, TrainConfig};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, SupervisorConfig, demonstrate, record_inputs};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
@@ -139,7 +139,7 @@ fn lms_from_paper_initial_lowers_the_error_and_smooths_the_trajectory() {
     assert_eq!(seen.len(), 5);
     assert_eq!(result.errors.len(), 6);
     assert!((learn::mean_error(&result.params, &rules, data) - last).abs() < 1e-12);
-    assert!(Ordering::default().holds(&result.params.tunable()), "{:?}", result.params);
+    assert!(CentreOrder::default().holds(&result.params.tunable()), "{:?}", result.params);
     // Widths are not trained.
     assert_eq!(result.params.sigma(), start.sigma());
 

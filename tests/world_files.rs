@@ -139,3 +139,28 @@ fn nfnav_check_validates_and_describes() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("bad.ron:6:") && err.contains("greater than 0"), "{err}");
 }
+
+#[test]
+fn a_world_built_in_code_is_checked_like_a_parsed_one() {
+    use neurofuzzy_nav::sim::{SimConfig, SimError, Simulation};
+    use neurofuzzy_nav::world::{Place, Point, WorldError};
+    let good = World::from_ron(SAMPLE, "u_trap.ron".as_ref()).unwrap();
+    // An empty path (the parser would have said "at least 2 points"): an error, not a panic.
+    let mut w = good.clone();
+    w.movers[0].motion = Motion::Path { points: vec![], speed: 0.1, repeat: Repeat::Loop };
+    let e = w.validate().unwrap_err();
+    assert!(matches!(e, WorldError::BadValue { place: Place::Mover(0), field: "points", .. }), "{e}");
+    assert!(matches!(Simulation::new(&w, SimConfig::default()), Err(SimError::World(_))));
+    // Non-finite and non-positive values.
+    let mut w = good.clone();
+    w.obstacles[0] = Obstacle::Circle { center: Point::new(f64::NAN, 1.0), radius: 1.0 };
+    assert!(
+        w.validate().unwrap_err().to_string().starts_with("obstacle 0: center: expected a finite number")
+    );
+    let mut w = good.clone();
+    w.reach_radius = 0.0;
+    assert!(matches!(w.validate(), Err(WorldError::BadValue { place: Place::ReachRadius, .. })));
+    let mut w = good;
+    w.target = Motion::Circle { center: Point::new(5.0, 5.0), radius: -1.0, speed: 0.1, start_deg: 0.0 };
+    assert!(w.validate().unwrap_err().to_string().contains("target: radius"));
+}

@@ -126,32 +126,10 @@ pub fn run(args: Args) -> CliResult {
 
 /// The 21 centres: start, trained, and the paper's eq 20 for comparison.
 fn print_params(start: &Params, trained: &Params) {
-    const NAMES: [&str; 21] = [
-        "m11 d_l FAR",
-        "m12 d_l NEAR",
-        "m21 d_f FAR",
-        "m22 d_f NEAR",
-        "m31 d_r FAR",
-        "m32 d_r NEAR",
-        "m41 θ LEFT",
-        "m42 θ CENTER",
-        "m43 θ RIGHT",
-        "m51 r_s SLOW",
-        "m52 r_s FAST",
-        "n11 a_l PB",
-        "n12 a_l PS",
-        "n13 a_l Z",
-        "n14 a_l NS",
-        "n15 a_l NB",
-        "n21 a_r PB",
-        "n22 a_r PS",
-        "n23 a_r Z",
-        "n24 a_r NS",
-        "n25 a_r NB",
-    ];
+    let names = neurofuzzy_nav::fuzzy::terms::tunable_names();
     let (a, b, p) = (start.tunable(), trained.tunable(), Params::paper_tuned().tunable());
-    println!("{:<14} {:>9} {:>9} {:>9}", "centre", "start", "trained", "eq 20");
+    println!("{:<18} {:>9} {:>9} {:>9}", "centre", "start", "trained", "eq 20");
     for i in 0..21 {
-        println!("{:<14} {:>9.2} {:>9.2} {:>9.2}", NAMES[i], a[i], b[i], p[i]);
+        println!("{:<18} {:>9.2} {:>9.2} {:>9.2}", names[i], a[i], b[i], p[i]);
     }
 }

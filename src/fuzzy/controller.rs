@@ -3,7 +3,7 @@
 
 use super::params::Params;
 use super::rules::RuleBase;
-use super::terms::INPUT_TERMS;
+use super::terms::{INPUT_TERMS, term_index};
 use super::units::{Accelerations, Inputs, sanitize_paper};
 
 /// Every antecedent is one of 8 obstacle patterns (d_l, d_f, d_r) × 6 target/speed patterns
@@ -147,15 +147,15 @@ impl Controller {
         // Obstacle patterns: bit 2 = d_l NEAR, bit 1 = d_f NEAR, bit 0 = d_r NEAR.
         let mut obstacle = [0.0f64; 8];
         for (bits, o) in obstacle.iter_mut().enumerate() {
-            let l = p[(bits >> 2) & 1];
-            let f = p[2 + ((bits >> 1) & 1)];
-            let r = p[4 + (bits & 1)];
+            let l = p[term_index(0, (bits >> 2) & 1)];
+            let f = p[term_index(1, (bits >> 1) & 1)];
+            let r = p[term_index(2, bits & 1)];
             *o = min(min(l, f), r);
         }
         // Motion patterns: θ_d term × 2 + r_s term.
         let mut motion = [0.0f64; 6];
         for (idx, mo) in motion.iter_mut().enumerate() {
-            *mo = min(p[6 + idx / 2], p[9 + idx % 2]);
+            *mo = min(p[term_index(3, idx / 2)], p[term_index(4, idx % 2)]);
         }
         let (mut sum_q, mut sum_l, mut sum_r) = (0.0, 0.0, 0.0);
         for (k, c) in self.compiled.iter().enumerate() {

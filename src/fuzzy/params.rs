@@ -4,7 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS, OUTPUT_TERMS};
+pub use super::terms::TUNABLE;
+use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS, OUTPUT_TERMS, output_index, term_index};
 use crate::ron_file::{Finite, Positive, RonFile};
 
 /// Why a parameter set is unusable.
@@ -15,9 +16,6 @@ pub enum ParamsError {
     #[error("{what}[{index}] must be a finite number, found {value}")]
     NotFinite { what: &'static str, index: usize, value: f64 },
 }
-
-/// Number of tunable parameters (eq 7): 11 input centres and 10 output centres.
-pub const TUNABLE: usize = INPUT_TERMS + 2 * OUTPUT_TERMS;
 
 /// A validated parameter set. Build one with [`Params::new`], a preset, or [`Params::load`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,20 +97,19 @@ impl Params {
 
     /// The 21 tunable centres of eq 7 as one vector `Z`.
     pub fn tunable(&self) -> [f64; TUNABLE] {
-        let mut z = [0.0; TUNABLE];
-        z[..INPUT_TERMS].copy_from_slice(&self.m);
-        z[INPUT_TERMS..INPUT_TERMS + OUTPUT_TERMS].copy_from_slice(&self.n[0]);
-        z[INPUT_TERMS + OUTPUT_TERMS..].copy_from_slice(&self.n[1]);
-        z
+        std::array::from_fn(|k| {
+            if k < INPUT_TERMS {
+                self.m[k]
+            } else {
+                self.n[(k - INPUT_TERMS) / OUTPUT_TERMS][(k - INPUT_TERMS) % OUTPUT_TERMS]
+            }
+        })
     }
 
     /// The same widths with new centres `Z` (eq 7's order).
     pub fn with_tunable(&self, z: &[f64; TUNABLE]) -> Result<Self, ParamsError> {
-        let mut m = [0.0; INPUT_TERMS];
-        m.copy_from_slice(&z[..INPUT_TERMS]);
-        let mut n = [[0.0; OUTPUT_TERMS]; 2];
-        n[0].copy_from_slice(&z[INPUT_TERMS..INPUT_TERMS + OUTPUT_TERMS]);
-        n[1].copy_from_slice(&z[INPUT_TERMS + OUTPUT_TERMS..]);
+        let m = std::array::from_fn(|j| z[j]);
+        let n = std::array::from_fn(|wheel| std::array::from_fn(|s| z[output_index(wheel, s)]));
         Params::new(m, self.sigma, n)
     }
 
@@ -194,32 +191,49 @@ struct OutputTable {
     nb: Finite,
 }
 
+/// The file's inputs by name, at their places in eq 7's order.
+const D_L: usize = 0;
+const D_F: usize = 1;
+const D_R: usize = 2;
+const THETA_D: usize = 3;
+const R_S: usize = 4;
+
 impl<T: Copy> InputTable<T> {
     fn to_array(&self, f: impl Fn(T) -> f64) -> [f64; INPUT_TERMS] {
+        use super::terms::{Direction, Distance, Speed};
         let t = self;
-        [
-            t.d_l.far,
-            t.d_l.near,
-            t.d_f.far,
-            t.d_f.near,
-            t.d_r.far,
-            t.d_r.near,
-            t.theta_d.left,
-            t.theta_d.center,
-            t.theta_d.right,
-            t.r_s.slow,
-            t.r_s.fast,
-        ]
-        .map(f)
+        let mut a = [0.0; INPUT_TERMS];
+        for (input, d) in [(D_L, &t.d_l), (D_F, &t.d_f), (D_R, &t.d_r)] {
+            a[term_index(input, Distance::Far.offset())] = f(d.far);
+            a[term_index(input, Distance::Near.offset())] = f(d.near);
+        }
+        a[term_index(THETA_D, Direction::Left.offset())] = f(t.theta_d.left);
+        a[term_index(THETA_D, Direction::Center.offset())] = f(t.theta_d.center);
+        a[term_index(THETA_D, Direction::Right.offset())] = f(t.theta_d.right);
+        a[term_index(R_S, Speed::Slow.offset())] = f(t.r_s.slow);
+        a[term_index(R_S, Speed::Fast.offset())] = f(t.r_s.fast);
+        a
     }
 
     fn from_array(a: &[f64; INPUT_TERMS], f: impl Fn(f64) -> T) -> Self {
+        use super::terms::{Direction, Distance, Speed};
+        let distance = |input| DistanceTerms {
+            far: f(a[term_index(input, Distance::Far.offset())]),
+            near: f(a[term_index(input, Distance::Near.offset())]),
+        };
         InputTable {
-            d_l: DistanceTerms { far: f(a[0]), near: f(a[1]) },
-            d_f: DistanceTerms { far: f(a[2]), near: f(a[3]) },
-            d_r: DistanceTerms { far: f(a[4]), near: f(a[5]) },
-            theta_d: DirectionTerms { left: f(a[6]), center: f(a[7]), right: f(a[8]) },
-            r_s: SpeedTerms { slow: f(a[9]), fast: f(a[10]) },
+            d_l: distance(D_L),
+            d_f: distance(D_F),
+            d_r: distance(D_R),
+            theta_d: DirectionTerms {
+                left: f(a[term_index(THETA_D, Direction::Left.offset())]),
+                center: f(a[term_index(THETA_D, Direction::Center.offset())]),
+                right: f(a[term_index(THETA_D, Direction::Right.offset())]),
+            },
+            r_s: SpeedTerms {
+                slow: f(a[term_index(R_S, Speed::Slow.offset())]),
+                fast: f(a[term_index(R_S, Speed::Fast.offset())]),
+            },
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::terms::{Accel, Direction, Distance, INPUT_FIRST_TERM, Speed};
+use super::terms::{Accel, Direction, Distance, Speed, term_index};
 use crate::ron_file::RonFile;
 
 /// The IF part of a rule: one term per input.
@@ -41,11 +41,11 @@ impl Rule {
     pub fn term_indices(&self) -> [usize; 5] {
         let w = &self.when;
         [
-            INPUT_FIRST_TERM[0] + w.d_l.offset(),
-            INPUT_FIRST_TERM[1] + w.d_f.offset(),
-            INPUT_FIRST_TERM[2] + w.d_r.offset(),
-            INPUT_FIRST_TERM[3] + w.theta_d.offset(),
-            INPUT_FIRST_TERM[4] + w.r_s.offset(),
+            term_index(0, w.d_l.offset()),
+            term_index(1, w.d_f.offset()),
+            term_index(2, w.d_r.offset()),
+            term_index(3, w.theta_d.offset()),
+            term_index(4, w.r_s.offset()),
         ]
     }
 

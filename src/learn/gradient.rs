@@ -17,7 +17,7 @@
 
 use crate::fuzzy::membership::Shape;
 use crate::fuzzy::params::TUNABLE;
-use crate::fuzzy::terms::{INPUT_TERM_TABLE, INPUT_TERMS, OUTPUT_TERMS};
+use crate::fuzzy::terms::{INPUT_TERM_TABLE, INPUT_TERMS, output_index};
 use crate::fuzzy::units::sanitize_paper;
 use crate::fuzzy::{Params, RuleBase};
 
@@ -115,7 +115,7 @@ pub fn sample_gradient(params: &Params, rules: &RuleIndex, u: [f64; 5], desired:
         let de_dq: f64 = (0..2).map(|l| e[l] * (n[l][outs[l]] - y[l]) / sum_q).sum();
         gradient[arg[k]] += de_dq * slope[arg[k]];
         for l in 0..2 {
-            gradient[INPUT_TERMS + l * OUTPUT_TERMS + outs[l]] += e[l] * q[k] / sum_q;
+            gradient[output_index(l, outs[l])] += e[l] * q[k] / sum_q;
         }
     }
     let error = 0.5 * (e[0] * e[0] + e[1] * e[1]);

@@ -3,10 +3,10 @@
 //!
 //! The centres keep their physical meaning: after every step they are projected back onto the
 //! orderings NEAR < FAR (each distance), LEFT < CENTER < RIGHT, SLOW < FAST and, per wheel,
-//! NB < NS < Z < PS < PB, with a minimum gap between neighbours ([`Ordering`]).
+//! NB < NS < Z < PS < PB, with a minimum gap between neighbours ([`CentreOrder`]).
 
-use crate::fuzzy::params::TUNABLE;
-use crate::fuzzy::terms::{INPUT_TERMS, OUTPUT_TERMS};
+use crate::fuzzy::Accel;
+use crate::fuzzy::terms::{INPUT_QUANTITY, INPUT_TERMS, Quantity, TUNABLE, ascending_terms, output_index};
 use crate::fuzzy::{Params, ParamsError, RuleBase};
 
 use super::dataset::Dataset;
@@ -23,7 +23,7 @@ pub struct TrainConfig {
     pub max_epochs: usize,
     /// Stop once the epoch's mean criterion is below this, (cm/s²)² (Fig 5's δ).
     pub tolerance: f64,
-    pub ordering: Ordering,
+    pub order: CentreOrder,
 }
 
 impl Default for TrainConfig {
@@ -33,14 +33,14 @@ impl Default for TrainConfig {
             eps_n: 0.01,
             max_epochs: 20,
             tolerance: 0.0,
-            ordering: Ordering::default(),
+            order: CentreOrder::default(),
         }
     }
 }
 
 /// Minimum gaps kept between neighbouring centres, in paper units.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ordering {
+pub struct CentreOrder {
     /// NEAR below FAR, cm.
     pub distance_cm: f64,
     /// LEFT below CENTER below RIGHT, degrees.
@@ -51,31 +51,40 @@ pub struct Ordering {
     pub accel_cm_s2: f64,
 }
 
-impl Default for Ordering {
+impl Default for CentreOrder {
     fn default() -> Self {
-        Ordering { distance_cm: 5.0, direction_deg: 5.0, speed_cm_s: 0.5, accel_cm_s2: 0.5 }
+        CentreOrder { distance_cm: 5.0, direction_deg: 5.0, speed_cm_s: 0.5, accel_cm_s2: 0.5 }
     }
 }
 
-impl Ordering {
-    /// The chains of eq 7 indices that must increase, each with its gap.
-    fn chains(&self) -> [(&'static [usize], f64); 7] {
-        const O: usize = INPUT_TERMS;
-        const R: usize = INPUT_TERMS + OUTPUT_TERMS;
-        [
-            (&[1, 0], self.distance_cm),
-            (&[3, 2], self.distance_cm),
-            (&[5, 4], self.distance_cm),
-            (&[6, 7, 8], self.direction_deg),
-            (&[9, 10], self.speed_cm_s),
-            (&[O + 4, O + 3, O + 2, O + 1, O], self.accel_cm_s2),
-            (&[R + 4, R + 3, R + 2, R + 1, R], self.accel_cm_s2),
-        ]
+impl CentreOrder {
+    /// The chains of eq 7 indices that must increase, each with its gap: every input's terms
+    /// from the smallest centre up, and each wheel's outputs from NB up to PB.
+    fn chains(&self) -> impl Iterator<Item = (&'static [usize], f64)> + '_ {
+        // The indices follow from eq 7's layout alone: worked out once.
+        static CHAINS: std::sync::LazyLock<Vec<(Vec<usize>, Option<Quantity>)>> =
+            std::sync::LazyLock::new(|| {
+                let inputs =
+                    INPUT_QUANTITY.iter().enumerate().map(|(input, &q)| (ascending_terms(input), Some(q)));
+                let outputs = (0..2).map(|wheel| {
+                    (Accel::ALL.iter().rev().map(|a| output_index(wheel, a.index())).collect(), None)
+                });
+                inputs.chain(outputs).collect()
+            });
+        CHAINS.iter().map(|(chain, quantity)| {
+            let gap = match quantity {
+                Some(Quantity::Distance) => self.distance_cm,
+                Some(Quantity::Direction) => self.direction_deg,
+                Some(Quantity::Speed) => self.speed_cm_s,
+                None => self.accel_cm_s2,
+            };
+            (chain.as_slice(), gap)
+        })
     }
 
     /// Whether `z` keeps every ordering with its gap (to rounding).
     pub fn holds(&self, z: &[f64; TUNABLE]) -> bool {
-        self.chains().iter().all(|(c, gap)| c.windows(2).all(|w| z[w[1]] - z[w[0]] >= gap - 1e-9))
+        self.chains().all(|(c, gap)| c.windows(2).all(|w| z[w[1]] - z[w[0]] >= gap - 1e-9))
     }
 
     /// Moves the fewest centres needed to restore every ordering: a violating pair is spread
@@ -151,7 +160,7 @@ pub fn train(
                 *zi -= if i < INPUT_TERMS { config.eps_m } else { config.eps_n } * gi;
             }
             let before = z;
-            config.ordering.project(&mut z);
+            config.order.project(&mut z);
             constrained_steps += (before != z) as usize;
             params = params.with_tunable(&z)?;
         }
@@ -168,7 +177,7 @@ mod tests {
 
     #[test]
     fn projection_restores_every_ordering() {
-        let ordering = Ordering::default();
+        let ordering = CentreOrder::default();
         let mut z = Params::paper_initial().tunable();
         assert!(ordering.holds(&z));
         z[1] = 120.0; // NEAR beyond FAR

@@ -9,4 +9,4 @@ pub mod lms;
 pub mod prune;
 
 pub use dataset::{Dataset, DatasetError, Sample};
-pub use lms::{Ordering, TrainConfig, TrainResult, mean_error, train};
+pub use lms::{CentreOrder, TrainConfig, TrainResult, mean_error, train};

@@ -31,9 +31,10 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use geometry::GeometryError;
 pub use motion::{Motion, Repeat};
 pub use point::{Point, polyline_length, wrap_angle};
-pub use validate::WorldError;
+pub use validate::{Place, WorldError};
 
 use crate::ron_file::RonFile;
 use checked::{at_least_three, at_least_two, finite, positive, positive_pair};

@@ -73,8 +73,8 @@ impl Motion {
             Motion::Fixed(p) => vec![*p],
             Motion::Path { points, repeat, .. } => {
                 let mut pts = points.clone();
-                if *repeat == Repeat::Loop {
-                    pts.push(points[0]);
+                if let (Repeat::Loop, Some(&first)) = (repeat, points.first()) {
+                    pts.push(first);
                 }
                 densify(&pts, step)
             }
@@ -92,7 +92,8 @@ impl Motion {
 }
 
 fn densify(points: &[Point], step: f64) -> Vec<Point> {
-    let mut out = vec![points[0]];
+    let Some(&first) = points.first() else { return Vec::new() };
+    let mut out = vec![first];
     for w in points.windows(2) {
         let n = ((w[0].distance(w[1]) / step).ceil() as usize).clamp(1, 100_000);
         for i in 1..=n {
@@ -103,6 +104,10 @@ fn densify(points: &[Point], step: f64) -> Vec<Point> {
 }
 
 fn path_position(points: &[Point], s: f64, repeat: Repeat) -> Point {
+    // A path is validated to have two points; one built in code may not, and still has an answer.
+    if points.len() < 2 {
+        return points.first().copied().unwrap_or_default();
+    }
     let seg_len = |i: usize, pts: &[Point]| pts[i].distance(pts[(i + 1) % pts.len()]);
     let open_len: f64 = (0..points.len() - 1).map(|i| seg_len(i, points)).sum();
     if open_len <= 0.0 {

@@ -1,12 +1,45 @@
-//! Checks on a parsed world that the parser cannot make.
+//! Checks on a world: the values the parser checks field by field (for a world built in code,
+//! which no parser saw), and what the parser cannot check (geometry, the robot and the target
+//! clear of obstacles).
 
 use super::geometry::{self, ConvexPart, GeometryError};
-use super::{Obstacle, World, locate};
+use super::{Motion, Obstacle, Point, World, locate};
 use crate::robot::ROBOT_RADIUS;
+use crate::ron_file::{Finite, Positive};
+
+/// Where in a world a value is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Place {
+    Robot,
+    Target,
+    Obstacle(usize),
+    Mover(usize),
+    TimeLimit,
+    ReachRadius,
+    ExpertPath,
+    ReferencePath,
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Place::Robot => write!(f, "robot"),
+            Place::Target => write!(f, "target"),
+            Place::Obstacle(i) => write!(f, "obstacle {i}"),
+            Place::Mover(i) => write!(f, "mover {i}"),
+            Place::TimeLimit => write!(f, "time_limit"),
+            Place::ReachRadius => write!(f, "reach_radius"),
+            Place::ExpertPath => write!(f, "expert_path"),
+            Place::ReferencePath => write!(f, "reference_path"),
+        }
+    }
+}
 
 /// What is wrong with a world, and where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WorldError {
+    #[error("{place}: {field}: {message}")]
+    BadValue { place: Place, field: &'static str, message: String },
     #[error("obstacle {index} ({kind}): {source}")]
     BadObstacle { index: usize, kind: &'static str, source: GeometryError },
     #[error("mover {index}'s shape ({kind}): {source}")]
@@ -27,6 +60,16 @@ impl WorldError {
     /// Where in the world file's text the problem is written.
     pub fn locate(&self, text: &str) -> (usize, usize) {
         match self {
+            WorldError::BadValue { place, .. } => match place {
+                Place::Robot => locate::locate(text, "robot", None),
+                Place::Target => locate::locate(text, "target", None),
+                Place::Obstacle(i) => locate::locate(text, "obstacles", Some(*i)),
+                Place::Mover(i) => locate::locate(text, "movers", Some(*i)),
+                Place::TimeLimit => locate::locate(text, "time_limit", None),
+                Place::ReachRadius => locate::locate(text, "reach_radius", None),
+                Place::ExpertPath => locate::locate(text, "expert_path", None),
+                Place::ReferencePath => locate::locate(text, "reference_path", None),
+            },
             WorldError::BadObstacle { index, .. } => locate::locate(text, "obstacles", Some(*index)),
             WorldError::BadMover { index, .. } => locate::locate(text, "movers", Some(*index)),
             WorldError::RobotInsideObstacle { .. } | WorldError::RobotInsideMover { .. } => {
@@ -38,7 +81,70 @@ impl WorldError {
     }
 }
 
+/// The checks the parser makes on each field, for a world that may not have been parsed.
+fn check_values(world: &World) -> Result<(), WorldError> {
+    let bad = |place: Place, field: &'static str| {
+        move |message: String| WorldError::BadValue { place, field, message }
+    };
+    let points = |place: Place, field: &'static str, pts: &[Point], min: usize| -> Result<(), WorldError> {
+        if pts.len() < min {
+            return Err(bad(place, field)(format!("expected at least {min} points, found {}", pts.len())));
+        }
+        for p in pts {
+            Finite::check(p.x).and(Finite::check(p.y)).map_err(bad(place, field))?;
+        }
+        Ok(())
+    };
+    let shape = |place: Place, o: &Obstacle| -> Result<(), WorldError> {
+        match o {
+            Obstacle::Circle { center, radius } => {
+                points(place, "center", &[*center], 1)?;
+                Positive::check(*radius).map(drop).map_err(bad(place, "radius"))
+            }
+            Obstacle::Rect { center, size, angle_deg } => {
+                points(place, "center", &[*center], 1)?;
+                Positive::check(size.0).and(Positive::check(size.1)).map_err(bad(place, "size"))?;
+                Finite::check(*angle_deg).map(drop).map_err(bad(place, "angle_deg"))
+            }
+            Obstacle::Polygon { points: p } => points(place, "points", p, 3),
+            Obstacle::Polyline { points: p, thickness } => {
+                points(place, "points", p, 2)?;
+                Positive::check(*thickness).map(drop).map_err(bad(place, "thickness"))
+            }
+        }
+    };
+    let motion = |place: Place, m: &Motion| -> Result<(), WorldError> {
+        match m {
+            Motion::Fixed(p) => points(place, "position", &[*p], 1),
+            Motion::Path { points: p, speed, .. } => {
+                points(place, "points", p, 2)?;
+                Positive::check(*speed).map(drop).map_err(bad(place, "speed"))
+            }
+            Motion::Circle { center, radius, speed, start_deg } => {
+                points(place, "center", &[*center], 1)?;
+                Positive::check(*radius).map_err(bad(place, "radius"))?;
+                Finite::check(*speed).and(Finite::check(*start_deg)).map(drop).map_err(bad(place, "speed"))
+            }
+        }
+    };
+    points(Place::Robot, "position", &[world.robot.position], 1)?;
+    Finite::check(world.robot.heading_deg).map_err(bad(Place::Robot, "heading_deg"))?;
+    motion(Place::Target, &world.target)?;
+    for (i, o) in world.obstacles.iter().enumerate() {
+        shape(Place::Obstacle(i), o)?;
+    }
+    for (i, m) in world.movers.iter().enumerate() {
+        shape(Place::Mover(i), &m.shape)?;
+        motion(Place::Mover(i), &m.motion)?;
+    }
+    Positive::check(world.time_limit).map_err(bad(Place::TimeLimit, "time_limit"))?;
+    Positive::check(world.reach_radius).map_err(bad(Place::ReachRadius, "reach_radius"))?;
+    points(Place::ExpertPath, "expert_path", &world.expert_path, 0)?;
+    points(Place::ReferencePath, "reference_path", &world.reference_path, 0)
+}
+
 pub(super) fn validate(world: &World) -> Result<(), WorldError> {
+    check_values(world)?;
     let parts: Vec<(Vec<ConvexPart>, &Obstacle)> = world
         .obstacles
         .iter()

@@ -1,0 +1,89 @@
+//! What the robot's sensors read in the simulated world: the sonar ring as exact cone queries,
+//! the target sensor, the odometer; and the true clearance the metrics use.
+
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier2d::prelude::*;
+
+use super::{OBSTACLES, ROBOT, Simulation, sonar};
+use crate::robot::ROBOT_RADIUS;
+use crate::robot::io::{Sensors, SonarGroups, TargetReading};
+use crate::world::wrap_angle;
+
+impl Simulation {
+    fn sonar_filter(&self) -> QueryFilter<'_> {
+        QueryFilter::default()
+            .groups(InteractionGroups::new(ROBOT, OBSTACLES, InteractionTestMode::And))
+            .exclude_rigid_body(self.chassis)
+    }
+
+    /// Calls `f` with every collider the sonars can see whose bounding box meets `aabb`.
+    /// Rapier's scene-query tree is built by the first physics step; before it, every collider is
+    /// tested directly (same answers, only slower).
+    fn for_each_visible(&self, aabb: Aabb, mut f: impl FnMut(&Collider)) {
+        if self.step > 0 {
+            let query = self.physics.query_pipeline_with_filter(self.sonar_filter());
+            query.intersect_aabb_conservative(aabb).for_each(|(_, c)| f(c));
+        } else {
+            let filter = self.sonar_filter();
+            for (h, c) in self.physics.colliders.iter() {
+                if filter.test(&self.physics.bodies, h, c) && c.compute_aabb().intersects(&aabb) {
+                    f(c);
+                }
+            }
+        }
+    }
+
+    /// A fresh reading of every sensor.
+    pub fn sense(&self) -> Sensors {
+        let body = &self.physics.bodies[self.chassis];
+        let rays = sonar::sonar_rays(body.translation(), body.rotation().angle());
+        let sonar = rays.map(|ray| {
+            let mut reading = sonar::Reading::default();
+            self.for_each_visible(sonar::sector_aabb(&ray), |c| reading.add(&ray, c));
+            reading.distance()
+        });
+        let r = self.robot();
+        let t = self.target_position();
+        let (dx, dy) = (t.x - r.position.x, t.y - r.position.y);
+        let bearing = wrap_angle(dy.atan2(dx) - r.heading);
+        Sensors {
+            sonar,
+            groups: SonarGroups::from_readings(&sonar),
+            target: TargetReading { distance: dx.hypot(dy), bearing },
+            odometry: self.odometry(),
+        }
+    }
+
+    /// Distance between the robot's disc and the nearest obstacle or mover, m (negative when
+    /// overlapping). Looks as far as the sonar range around the robot, and reports infinity when
+    /// nothing is that close.
+    pub fn clearance(&self) -> f64 {
+        self.clearance_near(sonar::MAX_RANGE)
+    }
+
+    /// The clearance, looking first only as far as `guess` (a clearance expected nearby, e.g.
+    /// last step's): exact all the same, and much cheaper among many obstacles.
+    pub(super) fn clearance_near(&self, guess: f64) -> f64 {
+        let full = sonar::MAX_RANGE + ROBOT_RADIUS;
+        let reach = (guess + ROBOT_RADIUS + 0.05).clamp(ROBOT_RADIUS, full);
+        let nearest = self.nearest_within(reach);
+        // Anything within `reach` of the centre overlaps the query box, so a nearest one found
+        // within `reach` is the nearest of all; otherwise look as far as the sonars do.
+        let nearest = if nearest <= reach || reach >= full { nearest } else { self.nearest_within(full) };
+        nearest - ROBOT_RADIUS
+    }
+
+    /// Distance from the robot's centre to the nearest obstacle or mover whose bounding box
+    /// overlaps the square of half-side `reach` around it (infinity if none).
+    fn nearest_within(&self, reach: f64) -> f64 {
+        let c = self.physics.bodies[self.chassis].translation();
+        let r = reach as Real;
+        let aabb = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
+        let mut nearest = f64::INFINITY;
+        self.for_each_visible(aabb, |co| {
+            let d = co.shape().distance_to_point(co.position(), c, true) as f64;
+            nearest = nearest.min(d);
+        });
+        nearest
+    }
+}

@@ -1,0 +1,118 @@
+//! The step loop, in its phases: the plugins' start, a control period (sense, then every
+//! plugin), the physics step (drive, movers, Rapier), the measures, the end of the episode.
+
+use rapier2d::prelude::*;
+
+use super::plugin::{ControlContext, Plugin};
+use super::{Outcome, Simulation};
+use crate::world::Motion;
+use crate::world::geometry::vector;
+
+impl Simulation {
+    fn time_limit(&self) -> f64 {
+        self.config.time_limit.unwrap_or(self.world.time_limit)
+    }
+
+    /// Advances one physics step (running the control plugins first when a control period
+    /// begins). Returns `false` once the episode has ended.
+    pub fn step(&mut self, plugins: &mut [&mut dyn Plugin]) -> bool {
+        if self.finished.is_some() {
+            return false;
+        }
+        if !self.started {
+            self.started = true;
+            for p in plugins.iter_mut() {
+                p.on_start(self);
+            }
+        }
+        if self.step.is_multiple_of(self.steps_per_control) {
+            self.control_period(plugins);
+        }
+        self.advance_physics();
+        let distance = self.measure(plugins);
+        !self.end_if_over(plugins, distance)
+    }
+
+    /// Runs the episode to its end and returns the outcome.
+    pub fn run(&mut self, plugins: &mut [&mut dyn Plugin]) -> Outcome {
+        while self.step(plugins) {}
+        self.finished.clone().expect("the loop ends only when the episode has")
+    }
+
+    /// Fresh sensor readings, then each plugin in turn with the command so far.
+    fn control_period(&mut self, plugins: &mut [&mut dyn Plugin]) {
+        self.sensors = self.sense();
+        let mut command = self.command;
+        let mut telemetry = std::mem::take(&mut self.telemetry);
+        telemetry.clear();
+        let mut stop = false;
+        for p in plugins.iter_mut() {
+            p.on_control(&mut ControlContext {
+                sim: self,
+                command: &mut command,
+                telemetry: &mut telemetry,
+                stop: &mut stop,
+            });
+        }
+        self.command = command;
+        self.telemetry = telemetry;
+        self.stop_requested |= stop;
+    }
+
+    /// The wheels, the movers and the target towards the next step's time, and Rapier's step.
+    fn advance_physics(&mut self) {
+        let dt = self.config.physics_dt;
+        self.drive.apply(&mut self.physics, self.command, dt as Real);
+        let next = self.time + dt;
+        for (body, m) in self.movers.iter().zip(&self.world.movers) {
+            set_kinematic(&mut self.physics, *body, &m.motion, next);
+        }
+        set_kinematic(&mut self.physics, self.target_body, &self.world.target, next);
+        self.physics.step_with_events(&(), &self.events);
+        self.step += 1;
+        self.time = self.step as f64 * dt;
+        self.record_contacts();
+    }
+
+    /// The episode's measures after the step; returns the distance to the target.
+    fn measure(&mut self, plugins: &mut [&mut dyn Plugin]) -> f64 {
+        let r = self.robot();
+        let distance = self.target_position().distance(r.position);
+        let clearance = self.clearance_near(self.metrics.last_clearance());
+        self.metrics.update(self.time, r.position, distance, clearance);
+        for p in plugins.iter_mut() {
+            p.on_step(self);
+        }
+        distance
+    }
+
+    /// Ends the episode if the target is reached, the time is up, a plugin asked, or (when so
+    /// configured) the robot touched something. Returns whether it ended.
+    fn end_if_over(&mut self, plugins: &mut [&mut dyn Plugin], distance: f64) -> bool {
+        let reached = distance <= self.world.reach_radius;
+        let over = (reached && self.config.stop_at_target)
+            || self.time >= self.time_limit() - 1e-9
+            || self.stop_requested
+            || (self.config.stop_at_contact && !self.metrics.contacts.is_empty());
+        if over {
+            let outcome = self.metrics.outcome(
+                &self.world.name,
+                reached,
+                self.time,
+                distance,
+                self.config.dead_cycle_window,
+            );
+            for p in plugins.iter_mut() {
+                p.on_finish(self, &outcome);
+            }
+            self.finished = Some(outcome);
+        }
+        over
+    }
+}
+
+fn set_kinematic(physics: &mut PhysicsWorld, body: RigidBodyHandle, motion: &Motion, t: f64) {
+    if let Some(b) = physics.bodies.get_mut(body) {
+        b.set_next_kinematic_translation(vector(motion.position(t)));
+    }
+}
