@@ -17,7 +17,9 @@ use crate::world::{Motion, Obstacle, Point, RobotStart, World};
 
 /// BARN's start, heading and goal (`run.py`).
 pub const START: Point = Point::new(-2.25, 3.0);
+/// BARN's start heading (+y), degrees.
 pub const START_HEADING_DEG: f64 = 90.0;
+/// BARN's goal, 10 m ahead of the start.
 pub const GOAL: Point = Point::new(-2.25, 13.0);
 /// BARN's success radius, m.
 pub const SUCCESS_RADIUS: f64 = 1.0;

@@ -3,24 +3,46 @@
 //! The neurofuzzy mobile-robot navigation controller of Zhu & Yang ("Neurofuzzy-Based Approach
 //! to Mobile Robot Navigation in Unknown Environments"), with the pieces around it.
 //!
-//! - [`fuzzy`]: the pure controller core (membership functions, Table I, eq 15/20 parameters,
-//!   inference, FLL export). No physics; usable on a real robot.
+//! The pure core (no physics; usable on a real robot):
+//! - [`fuzzy`]: the controller (membership functions, Table I, eq 15/20 parameters, inference,
+//!   FLL export).
 //! - [`learn`]: LMS tuning of the membership centres from a demonstration and redundant-rule
-//!   suppression (Sections II-D/E), pure like the core.
+//!   suppression (Sections II-D/E).
+//! - [`robot`]: the paper's robot geometry, our physical parameters, and its inputs and outputs
+//!   ([`robot::io`]) as navigation algorithms see them.
+//!
+//! Navigation, on the robot's inputs and outputs:
+//! - [`nav`]: the controller as a per-control-period plugin, the wheel-speed models, the state
+//!   memory (Section II-F), the supervisor that demonstrates a path (Fig 10), and the telemetry
+//!   channels they publish.
+//!
+//! Simulation and its data:
 //! - [`world`]: worlds as RON files (obstacles, movers, targets), validated with located errors.
 //! - [`sim`]: the simulator on Rapier 2D: the robot on two wheel joints, sonar cone queries,
 //!   plugins, episode metrics.
-//! - [`nav`]: the controller as a per-control-period plugin, the wheel-speed models and the
-//!   state memory strategy (Section II-F), and the supervisor that demonstrates a path (Fig 10).
-//! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with a dashboard.
+//! - [`telemetry`]: named values on typed channels, from controllers to loggers.
+//! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with its layouts.
 //! - [`trajectory`]: measures on recorded paths (smoothness, Hausdorff distance).
-//! - [`robot`]: the paper's robot geometry and our physical parameters.
 //! - [`ron_file`]: RON files with errors that name the file, line and column.
+//!
+//! Benchmarks:
+//! - [`suite`]: suites of worlds (directories, files, manifests with generators).
+//! - [`generate`]: seeded clutter, trap, maze and crossing worlds.
+//! - [`barn`]: BARN's worlds imported from its Gazebo files.
+//! - [`planner`]: the shortest path of the robot's disc, the benchmarks' yardstick.
+//! - [`bench`](mod@bench): episodes in parallel, records, summaries, shards.
 //!
 //! Conventions: SI units (m, s, rad) at every API; angles counter-clockwise positive; robot frame
 //! x forward, y left (ROS REP-103). The paper's units (cm, degrees with negative = left) exist only
-//! inside the controller's input/output layer ([`fuzzy::units`]) and in parameter files, where the
+//! inside the controller's input/output layer ([`fuzzy::Inputs`]) and in parameter files, where the
 //! paper's numbers read as printed.
+//!
+//! Field names: SI values have no unit suffix in the API and in world files (`radius`, `speed`,
+//! `time_limit`); a non-SI unit is always in the name (`heading_deg`, `distance_cm`); and values
+//! written out for other programs (JSON records, CSV columns) carry their unit (`time_s`,
+//! `path_length_m`).
+
+#![warn(missing_docs)]
 
 pub mod barn;
 pub mod bench;

@@ -50,10 +50,13 @@ pub struct Plan {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum PlanError {
     #[error("the target moves: there is no single optimal path")]
+    /// The target moves.
     MovingTarget,
     #[error("no collision-free path for the robot's disc from the start to the target")]
+    /// No path for the robot's disc.
     NoPath,
     #[error("obstacle geometry: {0}")]
+    /// An obstacle has no usable geometry.
     Geometry(#[from] geometry::GeometryError),
 }
 

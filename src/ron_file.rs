@@ -12,15 +12,18 @@ use serde::{Deserialize, Deserializer, Serialize};
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{}:{line}:{column}: {message}", path.display())]
 pub struct FileError {
+    /// The file (or a placeholder such as `<stdin>`).
     pub path: PathBuf,
     /// 1-based line; 0 when the problem has no single place (e.g. the file cannot be read).
     pub line: usize,
     /// 1-based column; 0 when unknown.
     pub column: usize,
+    /// What is wrong.
     pub message: String,
 }
 
 impl FileError {
+    /// An error at `line`, `column` of `path`.
     pub fn new(path: impl Into<PathBuf>, line: usize, column: usize, message: impl Into<String>) -> Self {
         FileError { path: path.into(), line, column, message: message.into() }
     }

@@ -28,7 +28,9 @@ use crate::world::World;
 /// The worlds of one suite, in a stable order.
 #[derive(Clone, Debug)]
 pub struct Suite {
+    /// The suite's name (the manifest's, or the directory's or file's name).
     pub name: String,
+    /// Its worlds, in order.
     pub worlds: Vec<SuiteWorld>,
 }
 
@@ -40,6 +42,7 @@ pub struct SuiteWorld {
     pub file: Option<PathBuf>,
     /// A name for reports: the file path, or the generated world's name.
     pub id: String,
+    /// The world, or why it could not be read or generated.
     pub world: Result<World, String>,
 }
 
@@ -47,10 +50,18 @@ pub struct SuiteWorld {
 #[derive(Debug, thiserror::Error)]
 pub enum SuiteError {
     #[error(transparent)]
+    /// The manifest or world file cannot be read.
     File(#[from] FileError),
+    /// A directory of the suite cannot be read.
     #[error("{}: cannot read the directory: {source}", path.display())]
-    Dir { path: PathBuf, source: std::io::Error },
+    Dir {
+        /// The directory.
+        path: PathBuf,
+        /// Why it cannot be read.
+        source: std::io::Error,
+    },
     #[error("{}: the suite has no worlds", .0.display())]
+    /// The suite lists no worlds.
     Empty(PathBuf),
 }
 

@@ -5,6 +5,7 @@ use crate::world::{Point, wrap_angle as wrap};
 /// A pose sampled once per control period.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RobotPose {
+    /// Position of the robot's centre, m.
     pub position: Point,
     /// rad, counter-clockwise.
     pub heading: f64,
@@ -31,6 +32,7 @@ pub fn squared_curvature(poses: &[RobotPose]) -> f64 {
         .sum()
 }
 
+/// Length of the path through the poses, m.
 pub fn path_length(poses: &[RobotPose]) -> f64 {
     poses.windows(2).map(|w| w[0].position.distance(w[1].position)).sum()
 }

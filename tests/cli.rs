@@ -1,24 +1,9 @@
 //! The command line: `infer` as a CSV filter, `export-fll`, and errors that name what is wrong.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod support;
 
 use neurofuzzy_nav::ron_file::RonFile;
-
-fn nfnav(args: &[&str], stdin: &str) -> (bool, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_nfnav"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // A command that fails early (bad arguments) may exit before reading its input: a broken
-    // pipe here is part of that outcome, not a test failure.
-    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
-    let out = child.wait_with_output().unwrap();
-    (out.status.success(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
-}
+use support::{nfnav, repo};
 
 #[test]
 fn infer_reads_si_rows_and_prints_accelerations() {
@@ -72,7 +57,8 @@ fn export_fll_writes_the_engine_in_paper_units() {
 #[test]
 fn train_and_prune_write_files_that_load_back() {
     let dir = tempfile::tempdir().unwrap();
-    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/training.ron");
+    let world = repo("worlds/training.ron");
+    let world = world.to_str().unwrap();
     let (demo, tuned) = (dir.path().join("demo.csv"), dir.path().join("tuned.ron"));
     let (ok, out, err) = nfnav(
         &[

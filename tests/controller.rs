@@ -1,7 +1,7 @@
 //! The controller core against the paper: Table II, hand-computed outputs, totality, symmetry.
 
-use neurofuzzy_nav::fuzzy::rules::{MANDATORY_TURNS, RuleBase};
 use neurofuzzy_nav::fuzzy::{Accelerations, Controller, Inputs, Params};
+use neurofuzzy_nav::fuzzy::{MANDATORY_TURNS, RuleBase};
 use proptest::prelude::*;
 
 /// Table II of the paper as printed: W_k = (w_1k..w_5k, v_k1, v_k2) with eq 20's parameters.

@@ -4,19 +4,20 @@
 
 use std::sync::OnceLock;
 
-use neurofuzzy_nav::fuzzy::params::TUNABLE;
+mod support;
+
+use neurofuzzy_nav::fuzzy::TUNABLE;
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
 use neurofuzzy_nav::learn::gradient::{RuleIndex, sample_gradient};
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
 use neurofuzzy_nav::learn::{self, CentreOrder, Dataset, TrainConfig};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, SupervisorConfig, demonstrate, record_inputs};
-use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::trajectory::{self, RobotPose};
 use neurofuzzy_nav::world::{Point, World};
 
 fn training_world() -> World {
-    World::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/training.ron").as_ref()).unwrap()
+    support::world("training")
 }
 
 /// The supervisor's demonstration of the training world, recorded once for all tests.

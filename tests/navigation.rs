@@ -2,16 +2,14 @@
 //! rules and with the paper's 38; the state memory is what frees the robot from U-shaped traps;
 //! runs are deterministic. All assertions are on the simulated world's outcome.
 
+mod support;
+
+use support::world;
+
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
 use neurofuzzy_nav::nav::channels::MEMORY_STATE;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
-use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
-use neurofuzzy_nav::world::World;
-
-fn world(name: &str) -> World {
-    World::load(format!("{}/worlds/{name}.ron", env!("CARGO_MANIFEST_DIR")).as_ref()).unwrap()
-}
 
 fn run(name: &str, rules: RuleBase, memory: bool) -> (Outcome, Recorder) {
     let w = world(name);
@@ -112,7 +110,7 @@ fn two_runs_give_identical_trajectories() {
 #[test]
 fn nfnav_run_json_reports_the_outcome() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_nfnav"))
-        .args(["run", concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/u_trap.ron"), "--no-memory", "--json"])
+        .args(["run", support::repo("worlds/u_trap.ron").to_str().unwrap(), "--no-memory", "--json"])
         .output()
         .unwrap();
     assert!(out.status.success());

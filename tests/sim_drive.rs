@@ -1,21 +1,22 @@
 //! The robot on its wheel joints, measured on the simulated body.
 
+mod support;
+
 use neurofuzzy_nav::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{ConstantSpeeds, Plugin, SimConfig, Simulation, WheelCommand};
+use neurofuzzy_nav::sim::{ControlContext, Plugin, SimConfig, Simulation, WheelCommand};
 use neurofuzzy_nav::world::World;
 
 fn open_world(extra: &str) -> World {
     let text = format!(
         "World(name: \"open\", robot: (position: (0.0, 0.0), heading_deg: 0.0), target: Fixed((100.0, 100.0)), obstacles: [{extra}], time_limit: 60.0)"
     );
-    World::from_ron(&text, "open.ron".as_ref()).unwrap()
+    support::world_from(&text)
 }
 
 fn drive(world: &World, left: f64, right: f64, seconds: f64) -> (Simulation, Vec<(f64, f64, f64)>) {
     let mut sim =
         Simulation::new(world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
-    let mut plugin = ConstantSpeeds(WheelCommand { left, right });
+    let mut plugin = move |ctx: &mut ControlContext| *ctx.command = WheelCommand { left, right };
     let mut samples = Vec::new();
     while sim.step(&mut [&mut plugin as &mut dyn Plugin]) {
         let o = sim.odometry();
@@ -64,12 +65,18 @@ fn arc_radius_matches_differential_drive_kinematics() {
     let world = open_world("");
     let mut sim =
         Simulation::new(&world, SimConfig { time_limit: Some(20.0), ..SimConfig::default() }).unwrap();
-    let mut plugin = ConstantSpeeds(WheelCommand { left: vl, right: vr });
+    let mut plugin = move |ctx: &mut ControlContext| *ctx.command = WheelCommand { left: vl, right: vr };
     let omega = (vr - vl) / WHEEL_BASE;
     let v = (vl + vr) / 2.0;
     let radius = v / omega;
     let mut centres = Vec::new();
+    // The heading unwrapped step by step: how far the body has turned in all.
+    let (mut turned, mut last_heading) = (0.0, sim.robot().heading);
     while sim.step(&mut [&mut plugin as &mut dyn Plugin]) {
+        let heading = sim.robot().heading;
+        let mut d = heading - last_heading;
+        d -= std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
+        (turned, last_heading) = (turned + d, heading);
         if sim.time() < 2.0 {
             continue; // past the acceleration transient
         }
@@ -87,7 +94,14 @@ fn arc_radius_matches_differential_drive_kinematics() {
         assert!((x - cx).hypot(y - cy) < radius * 0.01, "centre drifted to ({x}, {y}) from ({cx}, {cy})");
     }
     // It went round more than once.
-    assert!(sim.robot().heading.abs() < 7.0 && omega * 18.0 > std::f64::consts::TAU);
+    // It went round more than once, at the commanded rate: ω over the 20 s, less the short
+    // acceleration from standstill.
+    assert!(turned > std::f64::consts::TAU, "turned {turned} rad");
+    assert!(
+        (turned - omega * 20.0).abs() < omega * 20.0 * 0.02,
+        "turned {turned} rad, expected about {}",
+        omega * 20.0
+    );
 }
 
 #[test]
@@ -111,10 +125,14 @@ fn the_same_world_gives_the_same_trajectory_bit_for_bit() {
     let run = || {
         let mut sim =
             Simulation::new(&world, SimConfig { time_limit: Some(20.0), ..SimConfig::default() }).unwrap();
-        let mut plugin = neurofuzzy_nav::sim::Scripted(vec![
-            (0.0, WheelCommand { left: 0.15, right: 0.12 }),
-            (5.0, WheelCommand { left: 0.1, right: 0.15 }),
-        ]);
+        let mut plugin = |ctx: &mut ControlContext| {
+            let late = ctx.sim.time() + 1e-9 >= 5.0;
+            *ctx.command = if late {
+                WheelCommand { left: 0.1, right: 0.15 }
+            } else {
+                WheelCommand { left: 0.15, right: 0.12 }
+            };
+        };
         let mut poses = Vec::new();
         while sim.step(&mut [&mut plugin]) {
             let r = sim.robot();

@@ -1,15 +1,15 @@
 //! The sonar ring as exact cone queries, checked against geometry worked out by hand.
 
+mod support;
+
 use neurofuzzy_nav::robot::sonar::{MAX_RANGE, RING_RADIUS};
-use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{SimConfig, Simulation};
-use neurofuzzy_nav::world::World;
 
 fn sim_with(heading_deg: f64, obstacles: &str, movers: &str, target: &str) -> Simulation {
     let text = format!(
         "World(name: \"sonar\", robot: (position: (0.0, 0.0), heading_deg: {heading_deg:?}), target: {target}, obstacles: [{obstacles}], movers: [{movers}])"
     );
-    let world = World::from_ron(&text, "sonar.ron".as_ref()).unwrap();
+    let world = support::world_from(&text);
     Simulation::new(&world, SimConfig::default()).unwrap()
 }
 

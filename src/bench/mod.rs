@@ -31,7 +31,9 @@ use crate::suite::{Suite, SuiteWorld};
 /// Which share of the episodes this process runs: every `count`-th from `index` on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// This shard's index, 0-based.
     pub index: u32,
+    /// Number of shards.
     pub count: u32,
 }
 
@@ -69,10 +71,13 @@ impl std::fmt::Display for Shard {
 pub struct Episode<'a> {
     /// Position in the unsharded list.
     pub index: usize,
+    /// The suite's name.
     pub suite: &'a str,
+    /// The world.
     pub world: &'a SuiteWorld,
     /// Which of the world's `seeds` runs this is.
     pub replicate: u32,
+    /// The episode's seed, derived from the base seed and its identity.
     pub seed: u64,
     /// Where the world's optimal path is kept once computed (shared by its replicates).
     optimal: &'a OnceLock<Result<Plan, PlanError>>,
@@ -85,6 +90,7 @@ pub struct Plans {
 }
 
 impl Plans {
+    /// One empty slot per world of the suites.
     pub fn for_suites(suites: &[Suite]) -> Plans {
         Plans { plans: suites.iter().map(|s| s.worlds.iter().map(|_| OnceLock::new()).collect()).collect() }
     }
@@ -125,7 +131,9 @@ pub fn episode_seed(base: u64, suite: &str, world: &str, replicate: u32) -> u64 
 
 /// What every episode of a benchmark shares.
 pub struct BenchConfig {
+    /// The simulator's settings (the benchmark stops an episode at the first contact).
     pub sim: SimConfig,
+    /// How optimal paths are planned.
     pub planner: PlannerConfig,
     /// A short name of the navigator and its settings, for summaries.
     pub label: String,
@@ -133,6 +141,7 @@ pub struct BenchConfig {
     pub settings: serde_json::Value,
     /// Episodes in the unsharded list, and this run's shard.
     pub episodes_total: usize,
+    /// This run's shard.
     pub shard: Shard,
 }
 

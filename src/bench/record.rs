@@ -22,6 +22,7 @@ pub enum Status {
 /// One episode: every field of `nfnav run --json` (when it ran) and the benchmark's own.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Record {
+    /// The suite's name.
     pub suite: String,
     /// The world's file, or none for a generated world.
     pub world_file: Option<String>,
@@ -29,13 +30,19 @@ pub struct Record {
     pub world_id: String,
     /// Position in the unsharded list of episodes, and that list's length.
     pub episode: usize,
+    /// Episodes in the unsharded list.
     pub episodes_total: usize,
+    /// The shard that ran it, `I/N`.
     pub shard: String,
+    /// Which of the world's runs this is (0 to seeds − 1).
     pub replicate: u32,
+    /// The episode's seed.
     pub seed: u64,
     /// The navigator's short name, for summaries, and its settings in full.
     pub label: String,
+    /// The navigator's settings in full.
     pub settings: serde_json::Value,
+    /// How the episode ended.
     pub status: Status,
     /// Why the episode could not run (status `error`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -44,10 +51,12 @@ pub struct Record {
     #[serde(default)]
     pub hit_by_mover: bool,
     #[serde(flatten)]
+    /// The episode's outcome, as `nfnav run --json` prints it (none for an error).
     pub outcome: Option<Outcome>,
     /// The planner's shortest path into the success disc, m.
     pub optimal_length_m: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Why there is no optimal path, or what it leaves out.
     pub optimal_note: Option<String>,
     /// The world's published shortest path (BARN's), m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -56,6 +65,7 @@ pub struct Record {
     pub path_ratio: Option<f64>,
     /// BARN's score (0 for a failure), where there is an optimal path.
     pub barn_score: Option<f64>,
+    /// Wall-clock time of the episode, s (the only field that depends on the machine).
     pub wall_time_s: f64,
 }
 
@@ -120,6 +130,7 @@ impl Record {
         Record { wall_time_s: 0.0, shard: String::new(), ..self.clone() }
     }
 
+    /// Whether the episode ended trapped (see [`Outcome::dead_cycle`]).
     pub fn dead_cycle(&self) -> bool {
         self.outcome.as_ref().is_some_and(|o| o.dead_cycle)
     }

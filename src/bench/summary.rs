@@ -10,14 +10,21 @@ use super::{Record, Status};
 /// One line of the summary table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SummaryRow {
+    /// The navigator's short name.
     pub label: String,
+    /// The suite.
     pub suite: String,
+    /// Episodes in the row, errors included.
     pub episodes: usize,
     /// Episodes that could not run.
     pub errors: usize,
+    /// Episodes that reached the target without contact.
     pub successes: usize,
+    /// Episodes that ended in a contact.
     pub collisions: usize,
+    /// Episodes that ran out of time without contact.
     pub timeouts: usize,
+    /// Timeouts trapped in a dead cycle.
     pub dead_cycles: usize,
     /// Mean time to the target over successes, s.
     pub mean_time_s: Option<f64>,
@@ -37,15 +44,19 @@ impl SummaryRow {
     fn rate(&self, n: usize) -> f64 {
         if self.ran() == 0 { 0.0 } else { n as f64 / self.ran() as f64 }
     }
+    /// Share of the episodes that ran which succeeded.
     pub fn success_rate(&self) -> f64 {
         self.rate(self.successes)
     }
+    /// Share of the episodes that ran which ended in a contact.
     pub fn collision_rate(&self) -> f64 {
         self.rate(self.collisions)
     }
+    /// Share of the episodes that ran which timed out.
     pub fn timeout_rate(&self) -> f64 {
         self.rate(self.timeouts)
     }
+    /// Share of the episodes that ran which ended in a dead cycle.
     pub fn dead_cycle_rate(&self) -> f64 {
         self.rate(self.dead_cycles)
     }
@@ -54,6 +65,7 @@ impl SummaryRow {
 /// The summary of some records: one row per navigator label and suite, in first-seen order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
+    /// One row per navigator and suite.
     pub rows: Vec<SummaryRow>,
 }
 
@@ -62,6 +74,7 @@ fn mean(v: &[f64]) -> Option<f64> {
 }
 
 impl Summary {
+    /// The summary of `records`.
     pub fn of(records: &[Record]) -> Summary {
         let mut order: Vec<(String, String)> = Vec::new();
         let mut groups: BTreeMap<(String, String), Vec<&Record>> = BTreeMap::new();
@@ -187,18 +200,42 @@ impl fmt::Display for Summary {
 /// Why saved records cannot be merged into one summary.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MergeError {
+    /// An episode appears twice.
     #[error(
         "navigator `{label}`: episode {episode} appears more than once (overlapping shards, or the same file twice)"
     )]
-    Duplicate { label: String, episode: usize },
+    Duplicate {
+        /// The navigator's name.
+        label: String,
+        /// The episode's index.
+        episode: usize,
+    },
+    /// Episodes are missing.
     #[error(
         "navigator `{label}`: {missing} of {total} episodes are missing (the first: {first:?}): a shard is missing or was interrupted"
     )]
-    Missing { label: String, missing: usize, total: usize, first: Vec<usize> },
+    Missing {
+        /// The navigator's name.
+        label: String,
+        /// How many are missing.
+        missing: usize,
+        /// Episodes in the benchmark.
+        total: usize,
+        /// The first missing indices.
+        first: Vec<usize>,
+    },
+    /// The records come from different benchmarks.
     #[error(
         "navigator `{label}`: records disagree on the number of episodes ({a} and {b}): they come from different benchmarks"
     )]
-    Mismatch { label: String, a: usize, b: usize },
+    Mismatch {
+        /// The navigator's name.
+        label: String,
+        /// One count.
+        a: usize,
+        /// The other.
+        b: usize,
+    },
 }
 
 /// Checks that the records of each navigator cover their benchmark's episodes exactly once: the

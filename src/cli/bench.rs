@@ -13,7 +13,7 @@ use neurofuzzy_nav::sim::Plugin;
 use neurofuzzy_nav::suite::Suite;
 
 use super::CliResult;
-use super::run::NavArgs;
+use super::episode::NavArgs;
 
 #[derive(clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]

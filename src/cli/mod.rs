@@ -4,6 +4,7 @@
 mod bench;
 mod check;
 mod choice;
+mod episode;
 mod export_fll;
 mod generate;
 mod import;

@@ -4,20 +4,17 @@
 
 use std::path::PathBuf;
 
-use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Plugin, Recorder, Simulation};
+use neurofuzzy_nav::sim::Recorder;
 use neurofuzzy_nav::world::{Point, World};
 use plotters::prelude::*;
 
 use super::CliResult;
-use super::run::NavArgs;
+use super::episode::{Episode, EpisodeArgs};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The world file.
-    world: PathBuf,
     #[command(flatten)]
-    nav: NavArgs,
+    episode: EpisodeArgs,
     /// Add the wheel-speed profile below the map.
     #[arg(long)]
     speeds: bool,
@@ -27,11 +24,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> CliResult {
-    let world = World::load(&args.world)?;
-    let mut navigator = args.nav.navigator()?;
     let mut recorder = Recorder::new();
-    let mut sim = Simulation::new(&world, args.nav.sim_config())?;
-    let outcome = sim.run(&mut [&mut navigator as &mut dyn Plugin, &mut recorder]);
+    let Episode { world, outcome, .. } = args.episode.run(&mut [&mut recorder])?;
     let size = if args.speeds { (800, 1100) } else { (800, 800) };
     let root = SVGBackend::new(&args.output, size).into_drawing_area();
     let draw = || -> Result<(), Box<dyn std::error::Error>> {

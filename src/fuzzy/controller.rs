@@ -49,6 +49,7 @@ impl Default for Controller {
 }
 
 impl Controller {
+    /// A controller for a parameter set and a rule base.
     pub fn new(params: Params, rules: RuleBase) -> Self {
         let n = params.n();
         let compiled = rules
@@ -69,10 +70,12 @@ impl Controller {
         Controller { params, rules, compiled, bounds }
     }
 
+    /// The parameter set.
     pub fn params(&self) -> &Params {
         &self.params
     }
 
+    /// The rule base.
     pub fn rules(&self) -> &RuleBase {
         &self.rules
     }

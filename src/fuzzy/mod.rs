@@ -13,17 +13,17 @@
 //! assert!(a.right > a.left, "turns left");
 //! ```
 
-pub mod controller;
+mod controller;
 pub mod fll;
-pub mod membership;
-pub mod params;
-pub mod rules;
+mod membership;
+mod params;
+mod rules;
 pub mod terms;
-pub mod units;
+mod units;
 
 pub use controller::Controller;
 pub use membership::Shape;
 pub use params::{Params, ParamsError};
-pub use rules::{Rule, RuleBase, RuleError};
-pub use terms::{Accel, Direction, Distance, Speed};
-pub use units::{Accelerations, Inputs};
+pub use rules::{Antecedent, Consequent, MANDATORY_TURNS, PAPER_REDUNDANT, Rule, RuleBase, RuleError};
+pub use terms::{Accel, Direction, Distance, Speed, TUNABLE};
+pub use units::{Accelerations, Inputs, sanitize_paper};

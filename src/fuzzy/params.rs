@@ -11,10 +11,24 @@ use crate::ron_file::{Finite, Positive, RonFile};
 /// Why a parameter set is unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamsError {
+    /// A width is not a finite number above 0.
     #[error("width σ[{index}] must be a finite number greater than 0, found {value}")]
-    BadWidth { index: usize, value: f64 },
+    BadWidth {
+        /// Position in eq 7's order.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// A centre is not finite.
     #[error("{what}[{index}] must be a finite number, found {value}")]
-    NotFinite { what: &'static str, index: usize, value: f64 },
+    NotFinite {
+        /// Which vector (`m` or `n`).
+        what: &'static str,
+        /// Position in eq 7's order.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
 }
 
 /// A validated parameter set. Build one with [`Params::new`], a preset, or [`Params::load`].
@@ -132,7 +146,7 @@ impl Params {
     }
 }
 
-/// Parameter sets are RON files in the paper's units (the form of [`ParamsFile`]).
+/// Parameter sets are RON files in the paper's units, one table per input and output.
 impl RonFile for Params {}
 
 // The file form: named fields per input, so a file reads like the paper's Fig 3.

@@ -9,10 +9,15 @@ use crate::ron_file::RonFile;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Antecedent {
+    /// Left obstacle distance.
     pub d_l: Distance,
+    /// Front obstacle distance.
     pub d_f: Distance,
+    /// Right obstacle distance.
     pub d_r: Distance,
+    /// Target direction.
     pub theta_d: Direction,
+    /// Robot speed.
     pub r_s: Speed,
 }
 
@@ -20,7 +25,9 @@ pub struct Antecedent {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Consequent {
+    /// Left wheel's acceleration.
     pub a_l: Accel,
+    /// Right wheel's acceleration.
     pub a_r: Accel,
 }
 
@@ -29,10 +36,13 @@ pub struct Consequent {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Rule {
+    /// The rule's number.
     pub id: u16,
     #[serde(rename = "if")]
+    /// The IF part.
     pub when: Antecedent,
     #[serde(rename = "then")]
+    /// The THEN part.
     pub then: Consequent,
 }
 
@@ -70,10 +80,13 @@ impl Rule {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum RuleError {
     #[error("a rule base needs at least one rule")]
+    /// No rules at all.
     Empty,
     #[error("rule number {0} appears more than once")]
+    /// Two rules with the same number.
     DuplicateId(u16),
     #[error("rule number {0} is not in Table I (1..=48)")]
+    /// A number that is not a rule of Table I.
     UnknownId(u16),
 }
 
@@ -183,14 +196,17 @@ impl RuleBase {
         RuleBase::new(self.rules.iter().copied().filter(|r| !ids.contains(&r.id)).collect())
     }
 
+    /// The rules, in order.
     pub fn rules(&self) -> &[Rule] {
         &self.rules
     }
 
+    /// Number of rules.
     pub fn len(&self) -> usize {
         self.rules.len()
     }
 
+    /// Whether there are no rules (never, for a built rule base).
     pub fn is_empty(&self) -> bool {
         self.rules.is_empty()
     }

@@ -17,22 +17,29 @@ pub const INPUTS: usize = 5;
 /// Term of an obstacle distance (d_l, d_f, d_r).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Distance {
+    /// FAR (S-type).
     Far,
+    /// NEAR (Z-type).
     Near,
 }
 
 /// Term of the target direction θ_d.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Direction {
+    /// LEFT (Z-type).
     Left,
+    /// CENTER (triangle).
     Center,
+    /// RIGHT (S-type).
     Right,
 }
 
 /// Term of the robot speed r_s.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Speed {
+    /// SLOW (Z-type).
     Slow,
+    /// FAST (S-type).
     Fast,
 }
 
@@ -52,6 +59,7 @@ pub enum Accel {
 }
 
 impl Accel {
+    /// The five terms in the order of the output centres `n_l1..n_l5`.
     pub const ALL: [Accel; OUTPUT_TERMS] = [Accel::PB, Accel::PS, Accel::Z, Accel::NS, Accel::NB];
 
     /// Index `s − 1` of this term in `n_l1..n_l5`.
@@ -59,6 +67,7 @@ impl Accel {
         self as usize
     }
 
+    /// The term's name as printed in the paper.
     pub const fn name(self) -> &'static str {
         match self {
             Accel::PB => "PB",
@@ -86,6 +95,7 @@ impl Distance {
     pub const fn offset(self) -> usize {
         self as usize
     }
+    /// The term's name as printed in the paper.
     pub const fn name(self) -> &'static str {
         match self {
             Distance::Far => "FAR",
@@ -95,9 +105,11 @@ impl Distance {
 }
 
 impl Direction {
+    /// Index of this term within the input (LEFT = j 1, CENTER = j 2, RIGHT = j 3).
     pub const fn offset(self) -> usize {
         self as usize
     }
+    /// The term's name as printed in the paper.
     pub const fn name(self) -> &'static str {
         match self {
             Direction::Left => "LEFT",
@@ -116,9 +128,11 @@ impl Direction {
 }
 
 impl Speed {
+    /// Index of this term within the input (SLOW = j 1, FAST = j 2).
     pub const fn offset(self) -> usize {
         self as usize
     }
+    /// The term's name as printed in the paper.
     pub const fn name(self) -> &'static str {
         match self {
             Speed::Slow => "SLOW",
@@ -131,9 +145,13 @@ impl Speed {
 /// terms from the smallest centre up (NEAR < FAR, LEFT < CENTER < RIGHT, SLOW < FAST).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct InputTerm {
+    /// The input it reads (0 d_l, 1 d_f, 2 d_r, 3 θ_d, 4 r_s).
     pub input: usize,
+    /// Its membership function's shape.
     pub shape: Shape,
+    /// Its name as printed in the paper.
     pub name: &'static str,
+    /// Its rank among its input's terms, from the smallest centre.
     pub rank: usize,
 }
 
@@ -207,8 +225,11 @@ pub fn tunable_names() -> [String; TUNABLE] {
 /// What each input measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
+    /// An obstacle distance, cm.
     Distance,
+    /// The target direction, degrees.
     Direction,
+    /// The robot's speed, cm/s.
     Speed,
 }
 
@@ -218,6 +239,7 @@ pub const INPUT_QUANTITY: [Quantity; INPUTS] =
 
 /// Short names of the inputs and outputs, as in the paper and the FLL export.
 pub const INPUT_NAMES: [&str; INPUTS] = ["d_l", "d_f", "d_r", "theta_d", "r_s"];
+/// Short names of the outputs.
 pub const OUTPUT_NAMES: [&str; 2] = ["a_l", "a_r"];
 
 #[cfg(test)]

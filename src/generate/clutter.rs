@@ -16,6 +16,7 @@ use crate::world::{Obstacle, Point, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
+/// Parameters of the clutter generator (BARN's by default).
 pub struct ClutterParams {
     /// Cells across the corridor.
     pub cols: u32,

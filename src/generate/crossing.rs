@@ -10,6 +10,7 @@ use crate::world::{Motion, Mover, Obstacle, Point, Repeat, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
+/// Parameters of the crossing generator.
 pub struct CrossingParams {
     /// Side of the square arena, m.
     pub arena: f64,

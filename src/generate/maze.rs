@@ -13,6 +13,7 @@ use crate::world::{Obstacle, Point, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
+/// Parameters of the maze generator.
 pub struct MazeParams {
     /// Cells along x.
     pub cols: Count,

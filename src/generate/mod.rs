@@ -33,9 +33,13 @@ use crate::world::{Point, World};
 /// A kind of generated world with its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Kind {
+    /// Cellular-automaton clutter like BARN's.
     Clutter(ClutterParams),
+    /// U-, V- and spiral-shaped traps.
     Traps(TrapParams),
+    /// Perfect mazes.
     Maze(MazeParams),
+    /// Fields crossed by movers.
     Crossing(CrossingParams),
 }
 
@@ -61,6 +65,7 @@ impl Kind {
         })
     }
 
+    /// The kinds' names, as on the command line.
     pub const NAMES: [&'static str; 4] = ["clutter", "traps", "maze", "crossing"];
 }
 
@@ -107,9 +112,16 @@ impl Count {
 /// Why no world could be generated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GenerateError {
+    /// A parameter is out of its range.
     #[error("parameter `{what}`: {why}")]
-    BadParameter { what: &'static str, why: String },
+    BadParameter {
+        /// The parameter.
+        what: &'static str,
+        /// What is wrong with it.
+        why: String,
+    },
     #[error("no solvable world in {0} draws: the parameters leave no way through")]
+    /// No draw gave a solvable world.
     Unsolvable(u32),
 }
 

@@ -16,6 +16,7 @@ use crate::world::{Obstacle, Point, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
+/// Parameters of the trap generator.
 pub struct TrapParams {
     /// Side of the square arena, m.
     pub arena: f64,

@@ -10,11 +10,12 @@ use crate::world::Point;
 
 /// One control period of a demonstration.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
+pub struct TrainingSample {
     /// Simulated time, s.
     pub time: f64,
     /// Where the robot was (for plots; not used in training).
     pub position: Point,
+    /// The robot's heading when the sample was taken, rad.
     pub heading: f64,
     /// What the controller would have been given (SI).
     pub inputs: Inputs,
@@ -25,15 +26,19 @@ pub struct Sample {
 /// A demonstration, in recorded order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Dataset {
-    pub samples: Vec<Sample>,
+    /// The samples, in recorded order.
+    pub samples: Vec<TrainingSample>,
 }
 
 /// A dataset file that cannot be read or written.
 #[derive(Debug, thiserror::Error)]
 #[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
 pub struct DatasetError {
+    /// The dataset's file.
     pub path: PathBuf,
+    /// The line of the file, when the problem is on one.
     pub line: Option<u64>,
+    /// What is wrong.
     pub message: String,
 }
 
@@ -69,10 +74,12 @@ struct Row {
 }
 
 impl Dataset {
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.samples.len()
     }
 
+    /// Whether there are no samples.
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
     }
@@ -146,7 +153,7 @@ impl Dataset {
                     message: format!("column {} ({}): NaN is not a measurement", i + 1, COLUMNS[i]),
                 });
             }
-            samples.push(Sample {
+            samples.push(TrainingSample {
                 time: row.t_s,
                 position: Point::new(row.x_m, row.y_m),
                 heading: row.heading_rad,

@@ -15,10 +15,10 @@
 //! ∂p_ij/∂m_ij` and `∂E/∂n_ls = (y_l − ŷ_l) Σ_{k: rule k's l-th consequent is s} q_k / S`
 //! (eq 13, with its sum over rules made explicit).
 
-use crate::fuzzy::membership::Shape;
-use crate::fuzzy::params::TUNABLE;
+use crate::fuzzy::Shape;
+use crate::fuzzy::TUNABLE;
+use crate::fuzzy::sanitize_paper;
 use crate::fuzzy::terms::{INPUT_TERM_TABLE, INPUT_TERMS, output_index};
-use crate::fuzzy::units::sanitize_paper;
 use crate::fuzzy::{Params, RuleBase};
 
 /// Slope of a membership function with respect to its centre `m`, at input `u`.
@@ -43,6 +43,7 @@ pub struct RuleIndex {
 }
 
 impl RuleIndex {
+    /// The term indices and output terms of every rule of `rules`.
     pub fn new(rules: &RuleBase) -> Self {
         RuleIndex {
             terms: rules.rules().iter().map(|r| r.term_indices()).collect(),

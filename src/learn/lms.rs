@@ -23,6 +23,7 @@ pub struct TrainConfig {
     pub max_epochs: usize,
     /// Stop once the epoch's mean criterion is below this, (cm/s²)² (Fig 5's δ).
     pub tolerance: f64,
+    /// The order the centres keep (NEAR < FAR and so on), with its gaps.
     pub order: CentreOrder,
 }
 
@@ -113,6 +114,7 @@ impl CentreOrder {
 /// The outcome of a training run.
 #[derive(Clone, Debug)]
 pub struct TrainResult {
+    /// The trained parameters.
     pub params: Params,
     /// Mean criterion `E` (eq 8) per sample over the dataset, (cm/s²)²: before training, then
     /// after each epoch.

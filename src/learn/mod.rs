@@ -3,10 +3,10 @@
 //! suppression of redundant rules (eq 14, Fig 6, Table III). The supervisor that records a
 //! demonstration in the simulator is [`crate::nav::Supervisor`].
 
-pub mod dataset;
+mod dataset;
 pub mod gradient;
-pub mod lms;
+mod lms;
 pub mod prune;
 
-pub use dataset::{Dataset, DatasetError, Sample};
+pub use dataset::{Dataset, DatasetError, TrainingSample};
 pub use lms::{CentreOrder, TrainConfig, TrainResult, mean_error, train};

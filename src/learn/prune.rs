@@ -77,6 +77,7 @@ pub fn fig6_delta_for(params: &Params, rules: &RuleBase, count: usize) -> Option
 /// One removal of the behavioural pruning.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Removal {
+    /// The rule's number.
     pub rule: u16,
     /// RMS difference (cm/s², over both wheels) between the full rule base's outputs and the
     /// remaining rules' after this removal, over the samples where the removed rule fires.
@@ -88,7 +89,7 @@ pub struct Removal {
 /// RMS difference in cm/s² (over samples and both wheels) between two controllers' outputs on
 /// the inputs of `data` (all samples, or those listed in `only`).
 pub fn output_rms(a: &Controller, b: &Controller, data: &Dataset, only: Option<&[usize]>) -> f64 {
-    let diff = |s: &super::dataset::Sample| {
+    let diff = |s: &super::dataset::TrainingSample| {
         let (ya, yb) = (a.infer(&s.inputs).to_paper(), b.infer(&s.inputs).to_paper());
         (ya[0] - yb[0]).powi(2) + (ya[1] - yb[1]).powi(2)
     };

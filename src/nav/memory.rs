@@ -82,6 +82,7 @@ pub struct StateMemory {
 /// What the memory decided this period.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MemoryDecision {
+    /// The state after this period.
     pub state: MemoryState,
     /// The bearing the controller should use, rad (real or assumed).
     pub bearing: f64,
@@ -92,10 +93,12 @@ pub struct MemoryDecision {
 }
 
 impl StateMemory {
+    /// A state memory in state 0.
     pub fn new(config: MemoryConfig) -> Self {
         StateMemory { config, ..Default::default() }
     }
 
+    /// The current state.
     pub fn state(&self) -> MemoryState {
         self.state
     }

@@ -3,10 +3,10 @@
 //! that demonstrates a path for training.
 
 pub mod channels;
-pub mod memory;
-pub mod navigator;
-pub mod supervisor;
-pub mod wheel_model;
+mod memory;
+mod navigator;
+mod supervisor;
+mod wheel_model;
 
 pub use memory::{MemoryConfig, MemoryDecision, MemoryState, StateMemory};
 pub use navigator::{InputRecorder, Navigator, NavigatorConfig, NavigatorStep, raw_inputs, record_inputs};

@@ -2,7 +2,7 @@
 //! odometer in; wheel-speed commands out.
 
 use crate::fuzzy::{Accelerations, Controller, Inputs};
-use crate::learn::{Dataset, Sample};
+use crate::learn::{Dataset, TrainingSample};
 use crate::robot::MAX_WHEEL_SPEED;
 use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation};
 use crate::telemetry::{Channel, Telemetry};
@@ -15,6 +15,7 @@ use super::wheel_model::WheelSpeedModel;
 /// How the navigator turns controller outputs into motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NavigatorConfig {
+    /// How accelerations become wheel speeds.
     pub wheel_model: WheelSpeedModel,
     /// The state memory strategy, or `None` to switch it off (the ablation).
     pub memory: Option<MemoryConfig>,
@@ -38,9 +39,13 @@ impl Default for NavigatorConfig {
 pub struct NavigatorStep {
     /// Inputs given to the controller (SI; the bearing is the assumed one in states 1/2).
     pub inputs: Inputs,
+    /// What the controller answered.
     pub accel: Accelerations,
+    /// The memory state.
     pub state: MemoryState,
+    /// D_m, the memorised distance (NaN in state 0), m.
     pub d_m: f64,
+    /// D_c, the current distance to the target, m.
     pub d_c: f64,
 }
 
@@ -68,6 +73,7 @@ pub struct Navigator {
 }
 
 impl Navigator {
+    /// A navigator driving with `controller`.
     pub fn new(controller: Controller, config: NavigatorConfig) -> Self {
         let n = controller.rules().len();
         Navigator {
@@ -86,12 +92,15 @@ impl Navigator {
         Navigator::new(self.controller.clone(), self.config.clone())
     }
 
+    /// The fuzzy controller.
     pub fn controller(&self) -> &Controller {
         &self.controller
     }
+    /// The settings.
     pub fn config(&self) -> &NavigatorConfig {
         &self.config
     }
+    /// What happened in the latest control period.
     pub fn last(&self) -> &NavigatorStep {
         &self.last
     }
@@ -148,6 +157,7 @@ pub fn publish_io(t: &mut Telemetry, inputs: &Inputs, accel: &Accelerations) {
 /// navigator, the desired outputs are the controller's own.
 #[derive(Clone, Debug, Default)]
 pub struct InputRecorder {
+    /// The samples recorded so far.
     pub data: Dataset,
 }
 
@@ -161,7 +171,7 @@ impl Plugin for InputRecorder {
         }
         let inputs = Inputs { d_left: u[0], d_front: u[1], d_right: u[2], target_bearing: u[3], speed: u[4] };
         let robot = ctx.sim.robot();
-        self.data.samples.push(Sample {
+        self.data.samples.push(TrainingSample {
             time: ctx.sim.time(),
             position: robot.position,
             heading: robot.heading,

@@ -3,7 +3,7 @@
 //! and the accelerations that reproduce the supervisor's wheel commands (the desired `ŷ`).
 
 use crate::fuzzy::Inputs;
-use crate::learn::{Dataset, Sample};
+use crate::learn::{Dataset, TrainingSample};
 use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
 use crate::sim::{ControlContext, Outcome, Plugin, SimConfig, SimError, Simulation, WheelCommand};
 use crate::world::{Point, World, wrap_angle};
@@ -52,10 +52,12 @@ impl Supervisor {
         Supervisor { path, config, segment: 0, data: Dataset::default() }
     }
 
+    /// What has been recorded so far.
     pub fn dataset(&self) -> &Dataset {
         &self.data
     }
 
+    /// The recording.
     pub fn into_dataset(self) -> Dataset {
         self.data
     }
@@ -116,7 +118,7 @@ impl Plugin for Supervisor {
         let desired =
             self.config.wheel_model.accelerations_for(wanted, *ctx.command, s.odometry, sim.control_dt());
         let inputs: Inputs = raw_inputs(&s);
-        self.data.samples.push(Sample {
+        self.data.samples.push(TrainingSample {
             time: sim.time(),
             position: robot.position,
             heading: robot.heading,
@@ -133,8 +135,10 @@ impl Plugin for Supervisor {
 #[derive(Debug, thiserror::Error)]
 pub enum DemonstrationError {
     #[error("world `{0}` has no `expert_path` (at least two points) to demonstrate")]
+    /// The world has no expert path.
     NoExpertPath(String),
     #[error(transparent)]
+    /// The simulation could not be built.
     Sim(#[from] SimError),
 }
 

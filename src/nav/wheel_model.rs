@@ -22,7 +22,10 @@ pub enum WheelSpeedModel {
     /// `v ← v_prev + a·Δt` on each wheel's previous command.
     Integrate,
     /// `v = r_s + a·gain` on each wheel, `r_s` measured; `gain` in s.
-    RelativeToCommonSpeed { gain: f64 },
+    RelativeToCommonSpeed {
+        /// The gain g, s.
+        gain: f64,
+    },
 }
 
 impl Default for WheelSpeedModel {
@@ -77,6 +80,7 @@ impl WheelSpeedModel {
         }
     }
 
+    /// A short name for tables, e.g. `relative(g=1s)`.
     pub fn name(&self) -> String {
         match self {
             WheelSpeedModel::Integrate => "integrate".into(),

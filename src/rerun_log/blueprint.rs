@@ -27,14 +27,18 @@ pub enum Layout {
     Horizontal(Vec<Layout>, Vec<f32>),
     /// Parts one above the other, with their shares of the height.
     Vertical(Vec<Layout>, Vec<f32>),
+    /// A single view.
     View(View),
 }
 
 /// One view: what it shows (everything under `origin`) and how.
 #[derive(Clone, Debug, PartialEq)]
 pub struct View {
+    /// What kind of view.
     pub kind: ViewKind,
+    /// Its title.
     pub name: String,
+    /// The entity path it shows (everything under it).
     pub origin: String,
 }
 
@@ -63,12 +67,15 @@ impl Layout {
     fn view(kind: ViewKind, name: impl Into<String>, origin: impl Into<String>) -> Layout {
         Layout::View(View { kind, name: name.into(), origin: origin.into() })
     }
+    /// A 2D map of everything under `origin`.
     pub fn map(name: impl Into<String>, origin: impl Into<String>) -> Layout {
         Self::view(ViewKind::Map, name, origin)
     }
+    /// Time series of everything under `origin`.
     pub fn plot(name: impl Into<String>, origin: impl Into<String>) -> Layout {
         Self::view(ViewKind::Plot, name, origin)
     }
+    /// A bar chart of `origin`.
     pub fn bars(name: impl Into<String>, origin: impl Into<String>) -> Layout {
         Self::view(ViewKind::Bars, name, origin)
     }

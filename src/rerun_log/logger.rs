@@ -38,6 +38,7 @@ fn xy(p: Point) -> [f32; 2] {
 }
 
 impl RerunLogger {
+    /// Logs to `rec`, with no prefix.
     pub fn new(rec: RecordingStream) -> Self {
         Self::with_prefix(rec, "")
     }

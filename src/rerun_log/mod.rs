@@ -9,7 +9,7 @@
 //! - `world/map/target`, `world/map/robot/footprint`, `world/map/robot/heading`,
 //!   `world/map/robot/sonar` (each cone clipped at its reading);
 //! - `world/map/robot/trail/{recent,past}` and `world/map/target/trail/{recent,past}`: the paths
-//!   so far, in four entities however long the run ([`trail`]); the whole path once more,
+//!   so far, in four entities however long the run (see [`TRAIL_PIECE`]); the whole path once more,
 //!   statically, at the end (`world/map/robot/path`);
 //! - `plots/wheel_speed/{left,right}_{cmd,measured}` (Figs 15, 17) and `plots/<channel>` for
 //!   every scalar the controller publishes ([`crate::telemetry`]), labelled by its channel;
@@ -42,8 +42,10 @@ use crate::telemetry::Channel;
 #[derive(Debug, thiserror::Error)]
 pub enum RerunError {
     #[error(transparent)]
+    /// The SDK's stream failed.
     Stream(#[from] rerun::RecordingStreamError),
     #[error("cannot flush the recording: {0}")]
+    /// Writing the recording out failed.
     Flush(#[from] rerun::sink::SinkFlushError),
 }
 
@@ -74,10 +76,13 @@ const RED: [u8; 3] = [230, 60, 40];
 /// The logger's own series: the wheel speeds, commanded and measured.
 pub const WHEEL_LEFT_CMD: Channel =
     Channel { name: "wheel_speed/left_cmd", label: "left commanded", unit: "m/s", color: LIGHT_BLUE };
+/// The left wheel's measured speed.
 pub const WHEEL_LEFT_MEASURED: Channel =
     Channel { name: "wheel_speed/left_measured", label: "left measured", unit: "m/s", color: BLUE };
+/// The right wheel's commanded speed.
 pub const WHEEL_RIGHT_CMD: Channel =
     Channel { name: "wheel_speed/right_cmd", label: "right commanded", unit: "m/s", color: LIGHT_RED };
+/// The right wheel's measured speed.
 pub const WHEEL_RIGHT_MEASURED: Channel =
     Channel { name: "wheel_speed/right_measured", label: "right measured", unit: "m/s", color: RED };
 

@@ -7,15 +7,20 @@ use super::sonar::{FRONT_GROUP, LEFT_GROUP, RIGHT_GROUP};
 /// Target wheel speeds, m/s (positive = forward). The drive clamps them to ±0.15 m/s.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct WheelCommand {
+    /// Left wheel, m/s.
     pub left: f64,
+    /// Right wheel, m/s.
     pub right: f64,
 }
 
 /// The three sonar groups of the paper, each the minimum of its three sensors, m.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SonarGroups {
+    /// Left group (sensors at 40°, 60°, 80°), m.
     pub left: f64,
+    /// Front group (−20°, 0°, 20°), m.
     pub front: f64,
+    /// Right group (−80°, −60°, −40°), m.
     pub right: f64,
 }
 
@@ -40,7 +45,9 @@ pub struct TargetReading {
 /// point along the heading), m/s.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Odometry {
+    /// Left wheel, m/s.
     pub left: f64,
+    /// Right wheel, m/s.
     pub right: f64,
 }
 
@@ -56,7 +63,10 @@ impl Odometry {
 pub struct Sensors {
     /// Sonar distances, m, index 0 at −80° (right) to index 8 at +80° (left).
     pub sonar: [f64; 9],
+    /// The three groups of the nine readings.
     pub groups: SonarGroups,
+    /// The target sensor.
     pub target: TargetReading,
+    /// The odometer.
     pub odometry: Odometry,
 }

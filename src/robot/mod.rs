@@ -33,7 +33,9 @@ pub mod sonar {
     /// Sensor indices of the three groups: right (−80°, −60°, −40°), front (−20°, 0°, 20°),
     /// left (40°, 60°, 80°).
     pub const RIGHT_GROUP: [usize; 3] = [0, 1, 2];
+    /// The front group's sensors.
     pub const FRONT_GROUP: [usize; 3] = [3, 4, 5];
+    /// The left group's sensors.
     pub const LEFT_GROUP: [usize; 3] = [6, 7, 8];
 }
 

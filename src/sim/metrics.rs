@@ -18,14 +18,18 @@ pub enum ContactWith {
 /// Rapier reports a contact once the shapes are within its prediction distance (about 2 mm).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
+    /// When the contact began, s.
     pub time_s: f64,
+    /// What the robot touched.
     pub with: ContactWith,
+    /// Where the robot's centre was, m.
     pub robot_position: (f64, f64),
 }
 
 /// The result of an episode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
+    /// The world's name.
     pub world: String,
     /// The robot's centre came within `reach_radius` of the target.
     pub reached: bool,

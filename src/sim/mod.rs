@@ -2,12 +2,13 @@
 //! file, advanced with a fixed physics step, with plugins that run every control period.
 //!
 //! ```no_run
-//! use neurofuzzy_nav::sim::{ConstantSpeeds, SimConfig, Simulation, WheelCommand};
+//! use neurofuzzy_nav::sim::{ControlContext, SimConfig, Simulation, WheelCommand};
 //! use neurofuzzy_nav::ron_file::RonFile;
 //! use neurofuzzy_nav::world::World;
 //! let world = World::load("worlds/u_trap.ron".as_ref())?;
 //! let mut sim = Simulation::new(&world, SimConfig::default())?;
-//! let mut drive = ConstantSpeeds(WheelCommand { left: 0.1, right: 0.1 });
+//! // Any closure over the control context is a plugin: this one drives straight on.
+//! let mut drive = |ctx: &mut ControlContext| *ctx.command = WheelCommand { left: 0.1, right: 0.1 };
 //! let outcome = sim.run(&mut [&mut drive]);
 //! println!("{outcome:?}");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -27,7 +28,7 @@ use rapier2d::prelude::*;
 
 pub use crate::telemetry::{Channel, Telemetry};
 pub use metrics::{Contact, ContactWith, Outcome};
-pub use plugin::{ConstantSpeeds, ControlContext, Plugin, Scripted};
+pub use plugin::{ControlContext, Plugin};
 pub use recorder::{Recorder, Snapshot};
 // The robot's inputs and outputs, which plugins read and write.
 pub use crate::robot::io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
@@ -87,18 +88,27 @@ impl Default for SimConfig {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     #[error("invalid world: {0}")]
+    /// The world is not valid.
     World(#[from] crate::world::WorldError),
     #[error("obstacle geometry: {0}")]
+    /// An obstacle has no usable geometry.
     Geometry(#[from] GeometryError),
+    /// The physics step or the control period is unusable.
     #[error(
         "physics step must be finite and > 0 and the control period at least one step, got dt {dt} s, period {period} s"
     )]
-    Timing { dt: f64, period: f64 },
+    Timing {
+        /// The physics step, s.
+        dt: f64,
+        /// The control period, s.
+        period: f64,
+    },
 }
 
 /// Ground truth of the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct RobotState {
+    /// Position of the robot's centre, m.
     pub position: Point,
     /// Heading, rad, counter-clockwise from +x.
     pub heading: f64,
@@ -133,9 +143,11 @@ pub struct Simulation {
 
 /// What the simulation lets plugins and loggers read.
 impl Simulation {
+    /// The world being simulated.
     pub fn world(&self) -> &World {
         &self.world
     }
+    /// The settings.
     pub fn config(&self) -> &SimConfig {
         &self.config
     }

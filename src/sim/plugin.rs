@@ -31,25 +31,11 @@ pub trait Plugin {
     fn on_finish(&mut self, _sim: &Simulation, _outcome: &Outcome) {}
 }
 
-/// A plugin that commands constant wheel speeds (for tests and calibration).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct ConstantSpeeds(pub WheelCommand);
-
-impl Plugin for ConstantSpeeds {
+/// A closure is a plugin that acts every control period, as bevy's `Fn(&mut App)` is a plugin:
+/// `|ctx: &mut ControlContext| *ctx.command = WheelCommand { left: 0.1, right: 0.1 }` drives
+/// straight on.
+impl<F: FnMut(&mut ControlContext<'_>)> Plugin for F {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        *ctx.command = self.0;
-    }
-}
-
-/// A plugin that plays a script of wheel commands, each from its start time (s) on.
-#[derive(Clone, Debug, Default)]
-pub struct Scripted(pub Vec<(f64, WheelCommand)>);
-
-impl Plugin for Scripted {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let t = ctx.sim.time();
-        if let Some((_, c)) = self.0.iter().rev().find(|(start, _)| *start <= t + 1e-9) {
-            *ctx.command = *c;
-        }
+        self(ctx)
     }
 }

@@ -12,11 +12,17 @@ use crate::world::Point;
 /// The episode in one control period.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Snapshot {
+    /// Simulated time, s.
     pub time: f64,
+    /// Ground truth of the robot.
     pub robot: RobotState,
+    /// Where the target was.
     pub target: Point,
+    /// The wheel command of this period.
     pub command: WheelCommand,
+    /// The odometer's reading.
     pub odometry: Odometry,
+    /// The nine sonar readings, m.
     pub sonar: [f64; 9],
     /// Every scalar the controller published this period.
     pub telemetry: Vec<(&'static Channel, f64)>,
@@ -33,10 +39,12 @@ impl Snapshot {
 /// commanded the wheels.
 #[derive(Clone, Debug, Default)]
 pub struct Recorder {
+    /// One snapshot per control period.
     pub snapshots: Vec<Snapshot>,
 }
 
 impl Recorder {
+    /// An empty recorder.
     pub fn new() -> Self {
         Recorder::default()
     }

@@ -26,8 +26,10 @@ impl std::fmt::Debug for ConvexPart {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum GeometryError {
     #[error("the polygon has no area (its points are on one line or repeated)")]
+    /// The polygon has no area.
     Degenerate,
     #[error("the polygon's edges {0} and {1} cross: it is not a simple polygon")]
+    /// Two of the polygon's edges cross.
     SelfIntersecting(usize, usize),
 }
 

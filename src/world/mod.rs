@@ -33,7 +33,8 @@ use serde::{Deserialize, Serialize};
 
 pub use geometry::GeometryError;
 pub use motion::{Motion, Repeat};
-pub use point::{Point, polyline_length, wrap_angle};
+pub(crate) use point::wrap_angle;
+pub use point::{Point, polyline_length};
 pub use validate::{Place, WorldError};
 
 use crate::ron_file::RonFile;
@@ -43,34 +44,44 @@ use checked::{at_least_three, at_least_two, finite, positive, positive_pair};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum Obstacle {
+    /// A disc.
     Circle {
+        /// Centre, m.
         center: Point,
         #[serde(deserialize_with = "positive")]
+        /// Radius, m.
         radius: f64,
     },
     /// A rectangle of `size` (width along its x, height along its y) rotated by `angle_deg`.
     Rect {
+        /// Centre, m.
         center: Point,
         #[serde(deserialize_with = "positive_pair")]
+        /// Width and height, m.
         size: (f64, f64),
         #[serde(default, deserialize_with = "finite")]
+        /// Rotation, degrees counter-clockwise.
         angle_deg: f64,
     },
     /// A simple polygon (convex or not; non-convex ones are decomposed into convex parts).
     Polygon {
         #[serde(deserialize_with = "at_least_three")]
+        /// The corners, in order, m.
         points: Vec<Point>,
     },
     /// A wall along the points, `thickness` wide, with rounded joints and ends.
     Polyline {
         #[serde(deserialize_with = "at_least_two")]
+        /// The wall's centre line, m.
         points: Vec<Point>,
         #[serde(deserialize_with = "positive")]
+        /// The wall's thickness, m.
         thickness: f64,
     },
 }
 
 impl Obstacle {
+    /// The kind's name, as in world files.
     pub fn kind(&self) -> &'static str {
         match self {
             Obstacle::Circle { .. } => "Circle",
@@ -85,7 +96,9 @@ impl Obstacle {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Mover {
+    /// The shape, in the mover's own frame.
     pub shape: Obstacle,
+    /// How the mover's frame moves.
     pub motion: Motion,
 }
 
@@ -93,6 +106,7 @@ pub struct Mover {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotStart {
+    /// The robot's centre, m.
     pub position: Point,
     /// Heading, degrees counter-clockwise from +x.
     #[serde(default, deserialize_with = "finite")]
@@ -103,12 +117,17 @@ pub struct RobotStart {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct World {
+    /// The world's name.
     pub name: String,
+    /// Where the robot starts.
     pub robot: RobotStart,
+    /// Where the target is, and how it moves.
     pub target: Motion,
     #[serde(default)]
+    /// Static obstacles.
     pub obstacles: Vec<Obstacle>,
     #[serde(default)]
+    /// Moving obstacles.
     pub movers: Vec<Mover>,
     /// Episode length limit, s.
     #[serde(default = "default_time_limit", deserialize_with = "positive")]
@@ -158,7 +177,9 @@ impl World {
 /// (0 for a hairline), closed for area shapes. Used by the Rerun logger and the SVG plots.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outline {
+    /// The outline's points, m.
     pub points: Vec<Point>,
+    /// Half the line's width, m.
     pub half_width: f64,
 }
 

@@ -26,21 +26,28 @@ pub enum Motion {
     /// Along a polyline at constant speed (m/s), starting at its first point.
     Path {
         #[serde(deserialize_with = "at_least_two")]
+        /// The polyline, m.
         points: Vec<Point>,
         #[serde(deserialize_with = "positive")]
+        /// Speed along it, m/s.
         speed: f64,
         #[serde(default)]
+        /// What happens at its end.
         repeat: Repeat,
     },
     /// Counter-clockwise on a circle at `speed` m/s along it (negative: clockwise), starting at
     /// `start_deg` (0 = +x).
     Circle {
+        /// Centre, m.
         center: Point,
         #[serde(deserialize_with = "positive")]
+        /// Radius, m.
         radius: f64,
         #[serde(deserialize_with = "finite")]
+        /// Speed along the circle, m/s (negative: clockwise).
         speed: f64,
         #[serde(default, deserialize_with = "finite")]
+        /// Where on the circle it starts, degrees from +x.
         start_deg: f64,
     },
 }

@@ -12,11 +12,14 @@ use crate::ron_file::Finite;
 /// rejected where they are parsed.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Point {
+    /// m
     pub x: f64,
+    /// m
     pub y: f64,
 }
 
 impl Point {
+    /// The point (x, y).
     pub const fn new(x: f64, y: f64) -> Self {
         Point { x, y }
     }
@@ -25,12 +28,15 @@ impl Point {
         let (s, c) = angle.sin_cos();
         Point::new(c, s)
     }
+    /// Distance to `o`.
     pub fn distance(self, o: Point) -> f64 {
         (self.x - o.x).hypot(self.y - o.y)
     }
+    /// Length as a vector.
     pub fn norm(self) -> f64 {
         self.x.hypot(self.y)
     }
+    /// The dot product.
     pub fn dot(self, o: Point) -> f64 {
         self.x * o.x + self.y * o.y
     }
@@ -42,6 +48,7 @@ impl Point {
     pub fn angle(self) -> f64 {
         self.y.atan2(self.x)
     }
+    /// The point `t` of the way to `o` (0 here, 1 at `o`).
     pub fn lerp(self, o: Point, t: f64) -> Point {
         self + (o - self) * t
     }
@@ -117,7 +124,7 @@ pub fn polyline_length(points: &[Point]) -> f64 {
 }
 
 /// An angle wrapped into (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
+pub(crate) fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let w = (a + PI).rem_euclid(TAU) - PI;
     if w <= -PI { w + TAU } else { w }

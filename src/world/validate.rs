@@ -10,13 +10,21 @@ use crate::ron_file::{Finite, Positive};
 /// Where in a world a value is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Place {
+    /// The robot's start.
     Robot,
+    /// The target.
     Target,
+    /// An obstacle, by index.
     Obstacle(usize),
+    /// A mover, by index.
     Mover(usize),
+    /// The time limit.
     TimeLimit,
+    /// The reach radius.
     ReachRadius,
+    /// The expert path.
     ExpertPath,
+    /// The reference path.
     ReferencePath,
 }
 
@@ -38,21 +46,70 @@ impl std::fmt::Display for Place {
 /// What is wrong with a world, and where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WorldError {
+    /// A value the parser would have rejected.
     #[error("{place}: {field}: {message}")]
-    BadValue { place: Place, field: &'static str, message: String },
+    BadValue {
+        /// Where the value is.
+        place: Place,
+        /// The field.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// An obstacle has no usable geometry.
     #[error("obstacle {index} ({kind}): {source}")]
-    BadObstacle { index: usize, kind: &'static str, source: GeometryError },
+    BadObstacle {
+        /// Its index in the world file.
+        index: usize,
+        /// Its kind (Circle, Rect, Polygon, Polyline).
+        kind: &'static str,
+        /// What is wrong with its geometry.
+        source: GeometryError,
+    },
+    /// A mover's shape has no usable geometry.
     #[error("mover {index}'s shape ({kind}): {source}")]
-    BadMover { index: usize, kind: &'static str, source: GeometryError },
+    BadMover {
+        /// Its index in the world file.
+        index: usize,
+        /// Its kind (Circle, Rect, Polygon, Polyline).
+        kind: &'static str,
+        /// What is wrong with its geometry.
+        source: GeometryError,
+    },
+    /// The robot starts overlapping an obstacle.
     #[error(
         "the robot starts inside obstacle {index} ({kind}): its disc of radius {ROBOT_RADIUS} m around {at} overlaps it (distance {distance:.3} m from the centre)"
     )]
-    RobotInsideObstacle { index: usize, kind: &'static str, at: super::Point, distance: f64 },
+    RobotInsideObstacle {
+        /// Its index in the world file.
+        index: usize,
+        /// Its kind (Circle, Rect, Polygon, Polyline).
+        kind: &'static str,
+        /// The point, m.
+        at: super::Point,
+        /// The obstacle's distance from the robot's centre, m.
+        distance: f64,
+    },
+    /// The robot starts overlapping a mover.
     #[error("the robot starts inside mover {index} ({kind}) at its position at t = 0")]
-    RobotInsideMover { index: usize, kind: &'static str },
+    RobotInsideMover {
+        /// Its index in the world file.
+        index: usize,
+        /// Its kind (Circle, Rect, Polygon, Polyline).
+        kind: &'static str,
+    },
+    /// The target lies inside an obstacle.
     #[error("the target is inside obstacle {index} ({kind}) at {at}: it can never be reached")]
-    TargetInsideObstacle { index: usize, kind: &'static str, at: super::Point },
+    TargetInsideObstacle {
+        /// Its index in the world file.
+        index: usize,
+        /// Its kind (Circle, Rect, Polygon, Polyline).
+        kind: &'static str,
+        /// The point, m.
+        at: super::Point,
+    },
     #[error("the expert path needs at least 2 points, found {0}")]
+    /// An expert path of one point.
     ShortExpertPath(usize),
 }
 

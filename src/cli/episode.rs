@@ -1,0 +1,116 @@
+//! What `run`, `plot` and `bench` share: the navigator's options, and one episode of a world.
+
+use std::path::PathBuf;
+
+use neurofuzzy_nav::nav::{MemoryConfig, Navigator, NavigatorConfig, WheelSpeedModel};
+use neurofuzzy_nav::ron_file::RonFile;
+use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::world::World;
+
+use super::choice::ControllerArgs;
+
+#[derive(clap::Args, Clone)]
+pub struct NavArgs {
+    #[command(flatten)]
+    pub controller: ControllerArgs,
+    /// Switch the state memory strategy off.
+    #[arg(long)]
+    pub no_memory: bool,
+    /// How accelerations become wheel speeds: `relative` (v = r_s + a·gain, default) or
+    /// `integrate` (v += a·dt).
+    #[arg(long, default_value = "relative", value_parser = ["relative", "integrate"])]
+    pub wheel_model: String,
+    /// Gain of the relative model, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub gain: f64,
+    /// Assumed target direction in memory states 1/2, degrees.
+    #[arg(long, default_value_t = MemoryConfig::default().virtual_bearing_deg)]
+    pub virtual_bearing_deg: f64,
+    /// Lowest wheel-speed command, m/s (negative: wheels may reverse).
+    #[arg(long, default_value_t = NavigatorConfig::default().min_wheel_speed, allow_negative_numbers = true)]
+    pub min_wheel_speed: f64,
+    /// Control period, s.
+    #[arg(long, default_value_t = SimConfig::default().control_period)]
+    pub control_period: f64,
+    /// Override the world's time limit, s.
+    #[arg(long)]
+    pub time_limit: Option<f64>,
+}
+
+impl NavArgs {
+    pub fn navigator(&self) -> Result<Navigator, Box<dyn std::error::Error>> {
+        let wheel_model = match self.wheel_model.as_str() {
+            "integrate" => WheelSpeedModel::Integrate,
+            _ => WheelSpeedModel::RelativeToCommonSpeed { gain: self.gain },
+        };
+        let memory = (!self.no_memory).then_some(MemoryConfig {
+            virtual_bearing_deg: self.virtual_bearing_deg,
+            ..MemoryConfig::default()
+        });
+        let config = NavigatorConfig { wheel_model, memory, min_wheel_speed: self.min_wheel_speed };
+        Ok(Navigator::new(self.controller.controller()?, config))
+    }
+
+    /// A short name of these settings for benchmark summaries, e.g. `paper-tuned, all rules`.
+    pub fn label(&self) -> String {
+        let stem =
+            |s: &str| std::path::Path::new(s).file_stem().and_then(|x| x.to_str()).unwrap_or(s).to_string();
+        let mut label = format!("{}, {} rules", stem(&self.controller.params), stem(&self.controller.rules));
+        if self.no_memory {
+            label += ", no memory";
+        }
+        if self.wheel_model != "relative" {
+            label += &format!(", {}", self.wheel_model);
+        }
+        label
+    }
+
+    /// Every setting, for the records of a benchmark.
+    pub fn settings(&self) -> serde_json::Value {
+        serde_json::json!({
+            "params": self.controller.params,
+            "rules": self.controller.rules,
+            "memory": !self.no_memory,
+            "wheel_model": self.wheel_model,
+            "gain": self.gain,
+            "virtual_bearing_deg": self.virtual_bearing_deg,
+            "min_wheel_speed": self.min_wheel_speed,
+            "control_period": self.control_period,
+            "time_limit": self.time_limit,
+        })
+    }
+
+    pub fn sim_config(&self) -> SimConfig {
+        SimConfig { control_period: self.control_period, time_limit: self.time_limit, ..SimConfig::default() }
+    }
+}
+
+/// A world and a navigator: one episode.
+#[derive(clap::Args, Clone)]
+pub struct EpisodeArgs {
+    /// The world file.
+    pub world: PathBuf,
+    #[command(flatten)]
+    pub nav: NavArgs,
+}
+
+/// An episode that ran.
+pub struct Episode {
+    pub world: World,
+    pub navigator: Navigator,
+    pub outcome: Outcome,
+}
+
+impl EpisodeArgs {
+    /// Runs the episode, with `extra` plugins (recorders, loggers) after the navigator.
+    pub fn run(&self, extra: &mut [&mut dyn Plugin]) -> Result<Episode, Box<dyn std::error::Error>> {
+        let world = World::load(&self.world)?;
+        let mut navigator = self.nav.navigator()?;
+        let mut sim = Simulation::new(&world, self.nav.sim_config())?;
+        let mut plugins: Vec<&mut dyn Plugin> = vec![&mut navigator];
+        plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
+        let outcome = sim.run(&mut plugins);
+        drop(plugins);
+        Ok(Episode { world, navigator, outcome })
+    }
+}
