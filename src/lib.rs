@@ -16,6 +16,10 @@
 //!   memory (Section II-F), the supervisor that demonstrates a path (Fig 10), and the telemetry
 //!   channels they publish.
 //!
+//! - [`controllers`]: every controller by name (`--controller`): `paper`, `robust` (the paper's
+//!   controller with strategies beyond the paper, [`nav::robust`]) and the classical
+//!   [`baselines`] (Bug2, VFH+, DWA, APF) on the same robot and sensors.
+//!
 //! Simulation and its data:
 //! - [`world`]: worlds as RON files (obstacles, movers, targets), validated with located errors.
 //! - [`sim`]: the simulator on Rapier 2D: the robot on two wheel joints, sonar cone queries,
@@ -45,7 +49,9 @@
 #![warn(missing_docs)]
 
 pub mod barn;
+pub mod baselines;
 pub mod bench;
+pub mod controllers;
 pub mod fuzzy;
 pub mod generate;
 pub mod learn;

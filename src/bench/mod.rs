@@ -20,7 +20,7 @@ use std::panic::AssertUnwindSafe;
 use std::sync::OnceLock;
 use std::time::Instant;
 
-pub use record::{Record, Status};
+pub use record::{Failure, Record, Status};
 pub use summary::{MergeError, Summary, SummaryRow, check_complete, wilson_interval};
 
 use crate::planner::{self, Plan, PlanError, PlannerConfig};
@@ -145,8 +145,9 @@ pub struct BenchConfig {
     pub shard: Shard,
 }
 
-/// Makes the plugins that drive one episode (the navigator first), for that episode's seed.
-pub type PluginFactory<'a> = dyn Fn(u64) -> Vec<Box<dyn Plugin>> + Sync + 'a;
+/// Makes the plugins that drive one episode (the navigator first), for that episode's seed, or
+/// says why it cannot.
+pub type PluginFactory<'a> = dyn Fn(u64) -> Result<Vec<Box<dyn Plugin>>, String> + Sync + 'a;
 
 /// Runs one episode and makes its record. Never panics on a bad world: a world that cannot be
 /// read, built or solved gives a record with status `error` and the reason.
@@ -170,7 +171,7 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
             record.optimal_note = Some("optimal path among the static obstacles (movers ignored)".into());
         }
         let mut sim = Simulation::new(world, config.sim.clone()).map_err(|e| e.to_string())?;
-        let mut owned = plugins(ep.seed);
+        let mut owned = plugins(ep.seed)?;
         let mut list: Vec<&mut dyn Plugin> = owned.iter_mut().map(|p| &mut **p as &mut dyn Plugin).collect();
         Ok(sim.run(&mut list))
     }));

@@ -19,6 +19,71 @@ pub enum Status {
     Error,
 }
 
+/// Why an episode failed, told from its outcome (the last `dead_cycle_window` s of it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// Touched an obstacle.
+    Collision,
+    /// A mover ran into the robot (or it into a mover).
+    HitByMover,
+    /// Trapped, hardly moving: under 1 m driven in the last stretch.
+    Stall,
+    /// Trapped, going round: at least two full turns in the last stretch.
+    Circling,
+    /// Trapped, rocking back and forth in a small area (at a gap).
+    Oscillation,
+    /// Out of time while still getting nearer the target.
+    TimeoutProgressing,
+}
+
+impl Failure {
+    /// The failure of an episode that ended with `o` (none if it succeeded).
+    pub fn of(o: &Outcome) -> Option<Failure> {
+        if let Some(first) = o.contacts.first() {
+            return Some(if matches!(first.with, ContactWith::Mover(_)) {
+                Failure::HitByMover
+            } else {
+                Failure::Collision
+            });
+        }
+        if o.reached {
+            return None;
+        }
+        Some(if !o.dead_cycle {
+            Failure::TimeoutProgressing
+        } else if o.window_path_m < 1.0 {
+            Failure::Stall
+        } else if o.window_turn_rad >= 4.0 * std::f64::consts::PI {
+            Failure::Circling
+        } else {
+            Failure::Oscillation
+        })
+    }
+
+    /// Every kind, in the order of the tables.
+    pub const ALL: [Failure; 6] = [
+        Failure::Stall,
+        Failure::Circling,
+        Failure::Oscillation,
+        Failure::HitByMover,
+        Failure::Collision,
+        Failure::TimeoutProgressing,
+    ];
+
+    /// The kind's name in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Failure::Collision => "collision",
+            Failure::HitByMover => "hit by a mover",
+            Failure::Stall => "stall",
+            Failure::Circling => "circling",
+            Failure::Oscillation => "oscillation",
+            Failure::TimeoutProgressing => "timeout while progressing",
+        }
+    }
+}
+
 /// One episode: every field of `nfnav run --json` (when it ran) and the benchmark's own.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Record {
@@ -50,6 +115,9 @@ pub struct Record {
     /// Whether the robot was hit by a mover (its first contact was with one).
     #[serde(default)]
     pub hit_by_mover: bool,
+    /// Why it failed, when it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<Failure>,
     #[serde(flatten)]
     /// The episode's outcome, as `nfnav run --json` prints it (none for an error).
     pub outcome: Option<Outcome>,
@@ -85,6 +153,7 @@ impl Record {
             status: Status::Error,
             error: None,
             hit_by_mover: false,
+            failure: None,
             outcome: None,
             optimal_length_m: None,
             optimal_note: None,
@@ -104,6 +173,7 @@ impl Record {
             Status::Timeout
         };
         self.hit_by_mover = matches!(o.contacts.first(), Some(c) if matches!(c.with, ContactWith::Mover(_)));
+        self.failure = Failure::of(&o);
         let success = self.status == Status::Success;
         if let Some(opt) = self.optimal_length_m {
             self.barn_score = Some(barn_score(success, opt, o.time_s));

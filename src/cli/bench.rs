@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use clap::Subcommand;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use neurofuzzy_nav::bench::{self, BenchConfig, Record, Shard, Status, Summary};
+use neurofuzzy_nav::controllers;
 use neurofuzzy_nav::planner::PlannerConfig;
 use neurofuzzy_nav::sim::Plugin;
 use neurofuzzy_nav::suite::Suite;
@@ -80,7 +81,7 @@ fn bench(args: RunArgs) -> CliResult {
         return Err("--jobs must be at least 1".into());
     }
     // Everything that can be wrong is found before the first episode runs.
-    let navigator = args.nav.navigator()?;
+    let choice = args.nav.choice()?;
     let suites = args.suites.iter().map(|p| Suite::load(p)).collect::<Result<Vec<_>, _>>()?;
     let mut out = match &args.out {
         Some(path) => Some(File::create(path).map_err(|e| format!("{}: cannot write: {e}", path.display()))?),
@@ -103,7 +104,10 @@ fn bench(args: RunArgs) -> CliResult {
         episodes_total,
         shard: args.shard,
     };
-    let factory = |_seed: u64| -> Vec<Box<dyn Plugin>> { vec![Box::new(navigator.fresh())] };
+    let factory = |_seed: u64| -> Result<Vec<Box<dyn Plugin>>, String> {
+        let driver: Box<dyn Plugin> = controllers::build(&choice).map_err(|e| e.to_string())?;
+        Ok(vec![driver])
+    };
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
 
     let bar = if std::io::stdout().is_terminal() {

@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use neurofuzzy_nav::nav::{MemoryConfig, Navigator, NavigatorConfig, WheelSpeedModel};
+use neurofuzzy_nav::controllers::{self, Choice, Driver};
+use neurofuzzy_nav::nav::{MemoryConfig, NavigatorConfig, WheelSpeedModel};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
@@ -11,8 +12,18 @@ use super::choice::ControllerArgs;
 
 #[derive(clap::Args, Clone)]
 pub struct NavArgs {
+    /// The controller: `paper` (default), `robust`, or a baseline: `bug2`, `vfh`, `dwa`, `apf`.
+    #[arg(long, default_value = "paper", value_parser = controllers::names().collect::<Vec<_>>())]
+    pub controller: String,
+    /// The controller's settings as RON (robust and the baselines; their defaults otherwise).
+    #[arg(long, value_name = "FILE.ron")]
+    pub controller_config: Option<PathBuf>,
+    /// Switch one of the robust navigator's strategies off (route, stall, approach), or the
+    /// paper's state memory on (memory); repeatable.
+    #[arg(long, value_name = "STRATEGY")]
+    pub without: Vec<String>,
     #[command(flatten)]
-    pub controller: ControllerArgs,
+    pub fuzzy: ControllerArgs,
     /// Switch the state memory strategy off.
     #[arg(long)]
     pub no_memory: bool,
@@ -38,7 +49,9 @@ pub struct NavArgs {
 }
 
 impl NavArgs {
-    pub fn navigator(&self) -> Result<Navigator, Box<dyn std::error::Error>> {
+    /// What to build: the controller, its settings, the fuzzy controller and the paper
+    /// navigator's options.
+    pub fn choice(&self) -> Result<Choice, Box<dyn std::error::Error>> {
         let wheel_model = match self.wheel_model.as_str() {
             "integrate" => WheelSpeedModel::Integrate,
             _ => WheelSpeedModel::RelativeToCommonSpeed { gain: self.gain },
@@ -47,20 +60,41 @@ impl NavArgs {
             virtual_bearing_deg: self.virtual_bearing_deg,
             ..MemoryConfig::default()
         });
-        let config = NavigatorConfig { wheel_model, memory, min_wheel_speed: self.min_wheel_speed };
-        Ok(Navigator::new(self.controller.controller()?, config))
+        let paper = NavigatorConfig { wheel_model, memory, min_wheel_speed: self.min_wheel_speed };
+        let choice = Choice {
+            name: self.controller.clone(),
+            fuzzy: self.fuzzy.controller()?,
+            paper,
+            without: self.without.clone(),
+            config_file: self.controller_config.clone(),
+        };
+        // Built once here, so that a bad setting is reported before anything runs.
+        controllers::build(&choice)?;
+        Ok(choice)
     }
 
     /// A short name of these settings for benchmark summaries, e.g. `paper-tuned, all rules`.
     pub fn label(&self) -> String {
         let stem =
             |s: &str| std::path::Path::new(s).file_stem().and_then(|x| x.to_str()).unwrap_or(s).to_string();
-        let mut label = format!("{}, {} rules", stem(&self.controller.params), stem(&self.controller.rules));
-        if self.no_memory {
-            label += ", no memory";
-        }
-        if self.wheel_model != "relative" {
-            label += &format!(", {}", self.wheel_model);
+        let fuzzy = format!("{}, {} rules", stem(&self.fuzzy.params), stem(&self.fuzzy.rules));
+        let mut label = match self.controller.as_str() {
+            "paper" => {
+                let mut l = format!("paper ({fuzzy}");
+                if self.no_memory {
+                    l += ", no memory";
+                }
+                if self.wheel_model != "relative" {
+                    l += &format!(", {}", self.wheel_model);
+                }
+                l + ")"
+            }
+            "robust" if self.without.is_empty() => format!("robust ({fuzzy})"),
+            "robust" => format!("robust without {} ({fuzzy})", self.without.join(", ")),
+            other => other.to_string(),
+        };
+        if let Some(f) = &self.controller_config {
+            label += &format!(" [{}]", stem(&f.to_string_lossy()));
         }
         label
     }
@@ -68,8 +102,11 @@ impl NavArgs {
     /// Every setting, for the records of a benchmark.
     pub fn settings(&self) -> serde_json::Value {
         serde_json::json!({
-            "params": self.controller.params,
-            "rules": self.controller.rules,
+            "controller": self.controller,
+            "controller_config": self.controller_config,
+            "without": self.without,
+            "params": self.fuzzy.params,
+            "rules": self.fuzzy.rules,
             "memory": !self.no_memory,
             "wheel_model": self.wheel_model,
             "gain": self.gain,
@@ -97,7 +134,7 @@ pub struct EpisodeArgs {
 /// An episode that ran.
 pub struct Episode {
     pub world: World,
-    pub navigator: Navigator,
+    pub driver: Box<dyn Driver>,
     pub outcome: Outcome,
 }
 
@@ -105,12 +142,12 @@ impl EpisodeArgs {
     /// Runs the episode, with `extra` plugins (recorders, loggers) after the navigator.
     pub fn run(&self, extra: &mut [&mut dyn Plugin]) -> Result<Episode, Box<dyn std::error::Error>> {
         let world = World::load(&self.world)?;
-        let mut navigator = self.nav.navigator()?;
+        let mut driver = controllers::build(&self.nav.choice()?)?;
         let mut sim = Simulation::new(&world, self.nav.sim_config())?;
-        let mut plugins: Vec<&mut dyn Plugin> = vec![&mut navigator];
+        let mut plugins: Vec<&mut dyn Plugin> = vec![driver.as_mut()];
         plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
         let outcome = sim.run(&mut plugins);
         drop(plugins);
-        Ok(Episode { world, navigator, outcome })
+        Ok(Episode { world, driver, outcome })
     }
 }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use neurofuzzy_nav::nav::Navigator;
+use neurofuzzy_nav::controllers::Driver;
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder};
 
@@ -34,7 +34,7 @@ pub fn run(args: Args) -> CliResult {
     if let Some(l) = logger.as_mut() {
         extra.push(l);
     }
-    let Episode { outcome, navigator, .. } = args.episode.run(&mut extra)?;
+    let Episode { outcome, driver, .. } = args.episode.run(&mut extra)?;
     drop(extra);
     if let Some(l) = logger {
         l.finish()?;
@@ -46,12 +46,12 @@ pub fn run(args: Args) -> CliResult {
     if args.json {
         println!("{}", serde_json::to_string(&outcome)?);
     } else {
-        print_summary(&outcome, &navigator);
+        print_summary(&outcome, driver.as_ref());
     }
     Ok(())
 }
 
-pub fn print_summary(o: &Outcome, nav: &Navigator) {
+pub fn print_summary(o: &Outcome, driver: &dyn Driver) {
     println!("world            {}", o.world);
     println!("reached          {}", if o.reached { "yes" } else { "no" });
     println!("time             {:.1} s", o.time_s);
@@ -60,12 +60,7 @@ pub fn print_summary(o: &Outcome, nav: &Navigator) {
     println!("min clearance    {:.3} m", o.min_clearance_m);
     println!("final distance   {:.3} m", o.final_distance_m);
     println!("dead cycle       {}", if o.dead_cycle { "yes" } else { "no" });
-    let p = nav.state_periods;
-    let total = (p[0] + p[1] + p[2]).max(1) as f64;
-    println!(
-        "memory states    0: {:.0}%  1: {:.0}%  2: {:.0}%",
-        100.0 * p[0] as f64 / total,
-        100.0 * p[1] as f64 / total,
-        100.0 * p[2] as f64 / total
-    );
+    for (what, value) in driver.report() {
+        println!("{what:<16} {value}");
+    }
 }

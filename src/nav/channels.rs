@@ -37,5 +37,13 @@ pub const MEMORY_D_M: Channel = Channel { name: "memory/d_m", label: "D_m", unit
 /// The current distance to the target D_c.
 pub const MEMORY_D_C: Channel = Channel { name: "memory/d_c", label: "D_c", unit: "m", color: RED };
 
+/// The robust navigator: the target's bearing as sensed (the controller gets the route's).
+pub const TARGET_BEARING_SENSED: Channel =
+    Channel { name: "route/target_bearing", label: "target bearing", unit: "rad", color: RED };
+/// The robust navigator's stall escape: 0 none, 1 turning, 2 driving on.
+pub const ESCAPE: Channel = Channel { name: "route/escape", label: "escape", unit: "", color: PURPLE };
+/// Whether the robust navigator yields to an approaching echo (1) or not (0).
+pub const YIELDING: Channel = Channel { name: "route/yielding", label: "yielding", unit: "", color: ORANGE };
+
 /// The firing strength q_k of every rule, in rule-base order (an array).
 pub const RULE_STRENGTHS: Channel = Channel { name: "rules/strength", label: "q_k", unit: "", color: BLUE };

@@ -3,7 +3,7 @@
 
 use rapier2d::prelude::*;
 
-use super::contacts::EventLog;
+use super::contacts::{EventLog, NearPairs};
 use super::drive::Drive;
 use super::metrics::MetricsRecorder;
 use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET};
@@ -122,6 +122,7 @@ impl Simulation {
             movers,
             target_body,
             events: EventLog::default(),
+            near: NearPairs::default(),
             step: 0,
             time: 0.0,
             command: WheelCommand::default(),

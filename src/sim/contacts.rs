@@ -1,4 +1,7 @@
-//! Contacts between the robot and the world, from Rapier's collision events.
+//! Contacts between the robot and the world. Rapier reports a pair once the shapes come within
+//! its prediction distance (2 cm by default, so that its solver sees contacts coming); a contact
+//! here is a touch: the pair is watched from that report until the shapes' distance is at most
+//! [`TOUCH`], and counted then, once, until Rapier reports the pair apart again.
 
 use std::sync::Mutex;
 
@@ -6,6 +9,9 @@ use rapier2d::prelude::*;
 
 use super::metrics::{Contact, ContactWith};
 use super::{Simulation, TAG_MOVER};
+
+/// The largest gap between the robot's disc and an obstacle that counts as touching, m.
+pub const TOUCH: f64 = 1e-3;
 
 /// Collects Rapier's collision events during a step.
 #[derive(Default)]
@@ -35,6 +41,10 @@ impl EventHandler for EventLog {
     fn handle_soft_body_tear_event(&self, _: &SoftBodySet, _: &SoftBodyTearEvent) {}
 }
 
+/// The pairs Rapier reports near, and whether each has touched yet.
+#[derive(Default)]
+pub(super) struct NearPairs(Vec<(ColliderHandle, bool)>);
+
 impl Simulation {
     pub(super) fn record_contacts(&mut self) {
         let events = match self.events.0.lock() {
@@ -42,15 +52,35 @@ impl Simulation {
             Err(_) => return,
         };
         for e in events {
-            if let CollisionEvent::Started(a, b, _) = e {
-                let other = if a == self.robot_collider {
-                    b
-                } else if b == self.robot_collider {
-                    a
-                } else {
-                    continue;
-                };
-                let Some(co) = self.physics.colliders.get(other) else { continue };
+            let (a, b) = (e.collider1(), e.collider2());
+            let other = if a == self.robot_collider {
+                b
+            } else if b == self.robot_collider {
+                a
+            } else {
+                continue;
+            };
+            if e.started() {
+                if !self.near.0.iter().any(|(h, _)| *h == other) {
+                    self.near.0.push((other, false));
+                }
+            } else {
+                self.near.0.retain(|(h, _)| *h != other);
+            }
+        }
+        if self.near.0.is_empty() {
+            return;
+        }
+        let (Some(robot), time) = (self.physics.colliders.get(self.robot_collider), self.time) else {
+            return;
+        };
+        let p = self.robot().position;
+        for (other, touched) in self.near.0.iter_mut().filter(|(_, t)| !*t) {
+            let Some(co) = self.physics.colliders.get(*other) else { continue };
+            let gap =
+                rapier2d::parry::query::distance(robot.position(), robot.shape(), co.position(), co.shape());
+            if gap.is_ok_and(|g| g.distance as f64 <= TOUCH) {
+                *touched = true;
                 let tag = co.user_data;
                 let index = (tag & u64::MAX as u128) as usize;
                 let with = if tag & TAG_MOVER != 0 {
@@ -58,8 +88,7 @@ impl Simulation {
                 } else {
                     ContactWith::Obstacle(index)
                 };
-                let p = self.robot().position;
-                self.metrics.contacts.push(Contact { time_s: self.time, with, robot_position: (p.x, p.y) });
+                self.metrics.contacts.push(Contact { time_s: time, with, robot_position: (p.x, p.y) });
             }
         }
     }

@@ -14,8 +14,8 @@ pub enum ContactWith {
     Mover(usize),
 }
 
-/// One distinct contact (a Rapier `CollisionEvent::Started` between the robot and an obstacle).
-/// Rapier reports a contact once the shapes are within its prediction distance (about 2 mm).
+/// One distinct contact: the robot's disc touched an obstacle or a mover (their gap was at most
+/// 1 mm), counted once until they part.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
     /// When the contact began, s.
@@ -53,6 +53,15 @@ pub struct Outcome {
     pub dead_cycle: bool,
     /// Longest stretch without improving the best distance to the target, s.
     pub longest_no_progress_s: f64,
+    /// How the episode's last `dead_cycle_window` s went: the path driven, m…
+    #[serde(default)]
+    pub window_path_m: f64,
+    /// …the farthest the robot got from where that stretch began, m…
+    #[serde(default)]
+    pub window_span_m: f64,
+    /// …and how much it turned in all, rad (telling a stall, circling and rocking apart).
+    #[serde(default)]
+    pub window_turn_rad: f64,
 }
 
 impl Outcome {
@@ -80,6 +89,8 @@ fn null_as_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Er
 /// Accumulates the metrics step by step.
 #[derive(Clone, Debug)]
 pub(crate) struct MetricsRecorder {
+    /// A pose every [`TRACE_EVERY`] s, to describe the episode's last stretch.
+    trace: std::collections::VecDeque<(f64, Point, f64)>,
     pub path_length: f64,
     pub min_clearance: f64,
     pub best_distance: f64,
@@ -93,9 +104,13 @@ pub(crate) struct MetricsRecorder {
 /// Improvement of the best distance to the target that counts as progress, m.
 pub const PROGRESS_EPSILON: f64 = 0.05;
 
+/// Spacing of the poses kept for the last stretch's description, s.
+const TRACE_EVERY: f64 = 0.5;
+
 impl MetricsRecorder {
     pub fn new(start: Point, distance: f64, clearance: f64) -> Self {
         MetricsRecorder {
+            trace: std::collections::VecDeque::new(),
             path_length: 0.0,
             min_clearance: clearance,
             best_distance: distance,
@@ -112,7 +127,10 @@ impl MetricsRecorder {
         self.last_clearance
     }
 
-    pub fn update(&mut self, time: f64, position: Point, target_distance: f64, clearance: f64) {
+    pub fn update(&mut self, time: f64, position: Point, heading: f64, target_distance: f64, clearance: f64) {
+        if self.trace.back().is_none_or(|(t, _, _)| time - t >= TRACE_EVERY - 1e-9) {
+            self.trace.push_back((time, position, heading));
+        }
         self.path_length += self.last_position.distance(position);
         self.last_position = position;
         self.min_clearance = self.min_clearance.min(clearance);
@@ -132,7 +150,28 @@ impl MetricsRecorder {
         final_distance: f64,
         window: f64,
     ) -> Outcome {
+        // The last stretch: the poses of its window, and the final one.
+        let from = time - window;
+        let poses: Vec<(Point, f64)> = self
+            .trace
+            .iter()
+            .filter(|(t, _, _)| *t >= from - 1e-9)
+            .map(|(_, p, h)| (*p, *h))
+            .chain([(self.last_position, f64::NAN)])
+            .collect();
+        let window_path_m = poses.windows(2).map(|w| w[0].0.distance(w[1].0)).sum();
+        let window_span_m = poses
+            .first()
+            .map_or(0.0, |(p0, _)| poses.iter().map(|(p, _)| p.distance(*p0)).fold(0.0, f64::max));
+        let window_turn_rad = poses
+            .windows(2)
+            .filter(|w| w[1].1.is_finite())
+            .map(|w| crate::world::wrap_angle(w[1].1 - w[0].1).abs())
+            .sum();
         Outcome {
+            window_path_m,
+            window_span_m,
+            window_turn_rad,
             world: world.to_string(),
             reached,
             time_s: time,
@@ -164,6 +203,9 @@ mod tests {
             final_distance_m: 3.0,
             dead_cycle: true,
             longest_no_progress_s: 500.0,
+            window_path_m: 0.0,
+            window_span_m: 0.0,
+            window_turn_rad: 0.0,
         };
         assert_eq!(
             o.summary(),

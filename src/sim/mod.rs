@@ -36,7 +36,7 @@ pub use crate::robot::io::{Odometry, Sensors, SonarGroups, TargetReading, WheelC
 use crate::robot::{RobotSpec, WHEEL_BASE};
 use crate::world::geometry::GeometryError;
 use crate::world::{Point, World};
-use contacts::EventLog;
+use contacts::{EventLog, NearPairs};
 use drive::Drive;
 use metrics::MetricsRecorder;
 
@@ -129,6 +129,7 @@ pub struct Simulation {
     movers: Vec<RigidBodyHandle>,
     target_body: RigidBodyHandle,
     events: EventLog,
+    near: NearPairs,
     steps_per_control: u64,
     step: u64,
     time: f64,

@@ -79,7 +79,7 @@ impl Simulation {
         let r = self.robot();
         let distance = self.target_position().distance(r.position);
         let clearance = self.clearance_near(self.metrics.last_clearance());
-        self.metrics.update(self.time, r.position, distance, clearance);
+        self.metrics.update(self.time, r.position, r.heading, distance, clearance);
         for p in plugins.iter_mut() {
             p.on_step(self);
         }

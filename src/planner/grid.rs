@@ -1,142 +1,56 @@
-//! The shortest collision-free path of the robot's disc through a world's static obstacles: the
-//! yardstick of the benchmarks (path ratio, BARN score) and the generators' solvability check.
-//!
-//! Lazy Theta* (an any-angle A*) on an occupancy grid: a cell is blocked when its centre is
-//! closer than the robot's radius to an obstacle, so the grid is the obstacles inflated by the
-//! robot, and a path through free cells is one the robot's centre can follow. Any-angle moves are
-//! checked cell by cell along the segment, so the path is not bent to the grid's eight
-//! directions. The goal is the success disc (the target's reach radius), not the target point:
-//! a robot has succeeded once its centre is in the disc, so that is what the shortest path
-//! reaches. Movers are ignored (the static part of a world).
+//! An occupancy grid and the Lazy Theta* search on it: any-angle shortest paths through free
+//! cells, into a disc around the goal.
 
 use std::cmp::Ordering as CmpOrdering;
 use std::collections::BinaryHeap;
 
-use crate::robot::ROBOT_RADIUS;
-use crate::world::geometry::{self, vector};
-use crate::world::{Motion, Point, World};
+use super::{Plan, PlanError};
+use crate::world::Point;
 
-/// How the planner discretises a world.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlannerConfig {
-    /// Grid cell size, m (at most 5 cm for the benchmarks' figures).
-    pub resolution: f64,
-    /// Clearance kept on top of the robot's radius, m.
-    pub clearance: f64,
-    /// Free space around the world's obstacles, start and target that paths may use, m.
-    pub margin: f64,
-    /// Largest grid; a larger world is planned on coarser cells (the plan says which).
-    pub max_cells: usize,
+/// Cells of a rectangle, each free or blocked (the obstacles already inflated by the robot).
+#[derive(Clone, Debug)]
+pub(crate) struct OccupancyGrid {
+    pub origin: Point,
+    pub res: f64,
+    pub nx: usize,
+    pub ny: usize,
+    pub blocked: Vec<bool>,
 }
 
-impl Default for PlannerConfig {
-    fn default() -> Self {
-        PlannerConfig { resolution: 0.05, clearance: 0.0, margin: 1.0, max_cells: 8_000_000 }
+impl OccupancyGrid {
+    /// A free grid of `nx` × `ny` cells of `res` m from `origin` (its lower-left corner).
+    pub fn new(origin: Point, res: f64, nx: usize, ny: usize) -> Self {
+        OccupancyGrid { origin, res, nx, ny, blocked: vec![false; nx * ny] }
     }
-}
 
-/// A shortest path from the robot's start into the target's success disc.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Plan {
-    /// Start, corners, and the point where the path enters the success disc.
-    pub points: Vec<Point>,
-    /// Length of the path, m.
-    pub length: f64,
-    /// The cell size it was planned on, m.
-    pub resolution: f64,
-}
-
-/// Why there is no optimal path.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum PlanError {
-    #[error("the target moves: there is no single optimal path")]
-    /// The target moves.
-    MovingTarget,
-    #[error("no collision-free path for the robot's disc from the start to the target")]
-    /// No path for the robot's disc.
-    NoPath,
-    #[error("obstacle geometry: {0}")]
-    /// An obstacle has no usable geometry.
-    Geometry(#[from] geometry::GeometryError),
-}
-
-/// The shortest path of the robot's disc from `world`'s start into its success disc.
-pub fn shortest_path(world: &World, config: &PlannerConfig) -> Result<Plan, PlanError> {
-    let Motion::Fixed(target) = world.target else { return Err(PlanError::MovingTarget) };
-    let grid = Grid::build(world, target, config)?;
-    grid.search(world.robot.position, target, world.reach_radius)
-}
-
-/// The occupancy grid of the inflated obstacles.
-struct Grid {
-    origin: Point,
-    res: f64,
-    nx: usize,
-    ny: usize,
-    blocked: Vec<bool>,
-}
-
-impl Grid {
-    fn build(world: &World, target: Point, config: &PlannerConfig) -> Result<Grid, PlanError> {
-        let inflate = ROBOT_RADIUS + config.clearance;
-        let parts: Vec<_> = world
-            .obstacles
-            .iter()
-            .map(geometry::convex_parts)
-            .collect::<Result<Vec<_>, _>>()?
-            .into_iter()
-            .flatten()
-            .collect();
-        let (mut lo, mut hi) = (world.robot.position, world.robot.position);
-        let mut grow = |p: Point| {
-            (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(p.x), lo.y.min(p.y), hi.x.max(p.x), hi.y.max(p.y));
-        };
-        grow(target);
-        let boxes: Vec<_> = parts.iter().map(|p| p.shape.compute_aabb(&p.pose)).collect();
-        for b in &boxes {
-            grow(Point::new(b.mins.x as f64, b.mins.y as f64));
-            grow(Point::new(b.maxs.x as f64, b.maxs.y as f64));
-        }
-        let m = config.margin.max(inflate);
-        let (origin, size) =
-            (Point::new(lo.x - m, lo.y - m), Point::new(hi.x - lo.x + 2.0 * m, hi.y - lo.y + 2.0 * m));
-        let mut res = config.resolution;
-        while (size.x / res).ceil() * (size.y / res).ceil() > config.max_cells as f64 {
-            res *= 2.0;
-        }
-        let (nx, ny) = ((size.x / res).ceil() as usize, (size.y / res).ceil() as usize);
-        let mut grid = Grid { origin, res, nx, ny, blocked: vec![false; nx * ny] };
-        for (part, b) in parts.iter().zip(&boxes) {
-            let (i0, j0) = grid.cell_floor(b.mins.x as f64 - inflate, b.mins.y as f64 - inflate);
-            let (i1, j1) = grid.cell_floor(b.maxs.x as f64 + inflate, b.maxs.y as f64 + inflate);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let k = j * nx + i;
-                    if !grid.blocked[k] {
-                        let c = vector(grid.centre(k));
-                        grid.blocked[k] =
-                            (part.shape.distance_to_point(&part.pose, c, true) as f64) < inflate;
-                    }
+    /// Frees every cell whose centre is within `r` of `c`.
+    pub fn clear_disc(&mut self, c: Point, r: f64) {
+        let (i0, j0) = self.cell_floor(c.x - r, c.y - r);
+        let (i1, j1) = self.cell_floor(c.x + r, c.y + r);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let k = j * self.nx + i;
+                if self.centre(k).distance(c) <= r {
+                    self.blocked[k] = false;
                 }
             }
         }
-        Ok(grid)
     }
 
     /// The cell containing a point, clamped to the grid.
-    fn cell_floor(&self, x: f64, y: f64) -> (usize, usize) {
+    pub fn cell_floor(&self, x: f64, y: f64) -> (usize, usize) {
         let i = ((x - self.origin.x) / self.res).floor().clamp(0.0, (self.nx - 1) as f64);
         let j = ((y - self.origin.y) / self.res).floor().clamp(0.0, (self.ny - 1) as f64);
         (i as usize, j as usize)
     }
 
-    fn centre(&self, k: usize) -> Point {
+    pub fn centre(&self, k: usize) -> Point {
         let (i, j) = (k % self.nx, k / self.nx);
         Point::new(self.origin.x + (i as f64 + 0.5) * self.res, self.origin.y + (j as f64 + 0.5) * self.res)
     }
 
     /// Whether the segment from `a` to `b` crosses only free cells (every cell it touches).
-    fn line_of_sight(&self, a: Point, b: Point) -> bool {
+    pub fn line_of_sight(&self, a: Point, b: Point) -> bool {
         // Amanatides–Woo traversal in cell units.
         let to_grid = |p: Point| ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
         let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
@@ -189,7 +103,7 @@ impl Grid {
 
     /// Lazy Theta* from `start` (any point) to the first cell whose centre lies in the disc of
     /// `radius` around `target`.
-    fn search(mut self, start: Point, target: Point, radius: f64) -> Result<Plan, PlanError> {
+    pub fn search(mut self, start: Point, target: Point, radius: f64) -> Result<Plan, PlanError> {
         let n = self.nx * self.ny;
         let (si, sj) = self.cell_floor(start.x, start.y);
         let start_cell = sj * self.nx + si;
@@ -197,7 +111,7 @@ impl Grid {
         // still be a little too close. The start itself is where the path begins.
         self.blocked[start_cell] = false;
         // Node n is the start point itself; nodes below n are cells.
-        let pos = |k: usize, g: &Grid| if k == n { start } else { g.centre(k) };
+        let pos = |k: usize, g: &OccupancyGrid| if k == n { start } else { g.centre(k) };
         let h = |p: Point| (p.distance(target) - radius).max(0.0);
         let mut g = vec![f64::INFINITY; n + 1];
         let mut parent = vec![usize::MAX; n + 1];

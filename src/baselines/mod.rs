@@ -1,0 +1,119 @@
+//! Classical reactive navigators in the same simulator, with the same robot, sensors and
+//! drive as the neurofuzzy ones, for comparison: Bug2, VFH+, the Dynamic Window Approach and an
+//! artificial potential field. Each uses only the nine sonars, the target's distance and
+//! bearing, and the wheel odometry (poses by dead reckoning); each has its settings in a RON
+//! file (`--controller-config`), with defaults from its reference (`../shared/notes` of the
+//! project, quoted in each module).
+
+pub mod apf;
+pub mod bug2;
+pub mod dwa;
+pub mod vfh;
+
+use std::collections::VecDeque;
+
+use crate::nav::dead_reckoning::{DeadReckoning, OdomPose};
+use crate::robot::io::{Odometry, Sensors, WheelCommand};
+use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
+use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
+use crate::world::Point;
+
+/// The largest turn rate of the drive (one wheel forwards, one backwards at full speed), rad/s.
+pub const MAX_TURN_RATE: f64 = 2.0 * MAX_WHEEL_SPEED / WHEEL_BASE;
+
+/// Wheel speeds for a forward speed `v` (m/s) and a turn rate `omega` (rad/s); when a wheel
+/// would exceed the bound, both are scaled down together, so the path's curvature is kept.
+pub fn wheels(v: f64, omega: f64) -> WheelCommand {
+    let (l, r) = (v - omega * WHEEL_BASE / 2.0, v + omega * WHEEL_BASE / 2.0);
+    let over = l.abs().max(r.abs()) / MAX_WHEEL_SPEED;
+    let k = if over > 1.0 { 1.0 / over } else { 1.0 };
+    WheelCommand { left: l * k, right: r * k }
+}
+
+/// The pose by dead reckoning, updated every control period from the odometer (at the mean of
+/// the period's two readings), and where the target is in that frame.
+#[derive(Clone, Debug, Default)]
+pub struct Odometer {
+    reckoning: DeadReckoning,
+    last: Option<Odometry>,
+}
+
+impl Odometer {
+    /// Takes the period's readings; returns the pose and the target's position.
+    pub fn update(&mut self, s: &Sensors, dt: f64) -> (OdomPose, Point) {
+        if let Some(prev) = self.last.replace(s.odometry) {
+            let mean = Odometry {
+                left: 0.5 * (prev.left + s.odometry.left),
+                right: 0.5 * (prev.right + s.odometry.right),
+            };
+            self.reckoning.update(mean, dt);
+        }
+        (self.reckoning.pose(), self.reckoning.target(s.target))
+    }
+}
+
+/// Where each sonar's echo is, odometry frame: on the cone's axis at the reading (the one
+/// point a single reading gives). Readings at the maximum range (no echo) give none.
+pub fn echo_points(pose: OdomPose, sonar: &[f64; 9]) -> impl Iterator<Item = Point> + '_ {
+    ANGLES_DEG.iter().zip(sonar).filter(|(_, d)| **d < MAX_RANGE && **d >= MIN_RANGE).map(move |(a, &d)| {
+        let a = a.to_radians();
+        pose.to_odom(Point::from_angle(a) * RING_RADIUS + Point::from_angle(a) * d)
+    })
+}
+
+/// Echo points kept for a while, by dead reckoning.
+#[derive(Clone, Debug, Default)]
+pub struct EchoMemory {
+    points: VecDeque<(f64, Point)>,
+    keep_for: f64,
+}
+
+impl EchoMemory {
+    /// Keeps echoes for `keep_for` s.
+    pub fn new(keep_for: f64) -> Self {
+        EchoMemory { points: VecDeque::new(), keep_for }
+    }
+
+    /// Adds the sweep's echoes at time `now` and forgets the old ones.
+    pub fn update(&mut self, pose: OdomPose, sonar: &[f64; 9], now: f64) {
+        self.points.extend(echo_points(pose, sonar).map(|p| (now, p)));
+        while self.points.front().is_some_and(|(t, _)| now - t > self.keep_for) {
+            self.points.pop_front();
+        }
+    }
+
+    /// The points kept.
+    pub fn points(&self) -> impl Iterator<Item = Point> + '_ {
+        self.points.iter().map(|(_, p)| *p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wheels_keep_the_curvature_within_the_bound() {
+        let c = wheels(0.1, 0.0);
+        assert_eq!((c.left, c.right), (0.1, 0.1));
+        let c = wheels(0.15, 1.0);
+        assert!(c.right <= MAX_WHEEL_SPEED + 1e-12 && c.left > 0.0);
+        let (v, w) = (0.5 * (c.left + c.right), (c.right - c.left) / WHEEL_BASE);
+        assert!((w / v - 1.0 / 0.15).abs() < 1e-9, "same curvature");
+        let c = wheels(0.0, 10.0);
+        assert!((c.right - MAX_WHEEL_SPEED).abs() < 1e-12 && (c.left + MAX_WHEEL_SPEED).abs() < 1e-12);
+    }
+
+    #[test]
+    fn echoes_are_on_the_axis_at_the_reading() {
+        let mut s = [MAX_RANGE; 9];
+        s[4] = 1.0;
+        let pts: Vec<Point> = echo_points(OdomPose::default(), &s).collect();
+        assert_eq!(pts.len(), 1);
+        assert!((pts[0] - Point::new(1.1, 0.0)).norm() < 1e-12);
+        let mut m = EchoMemory::new(2.0);
+        m.update(OdomPose::default(), &s, 0.0);
+        m.update(OdomPose::default(), &[MAX_RANGE; 9], 3.0);
+        assert_eq!(m.points().count(), 0, "forgotten after 2 s");
+    }
+}

@@ -1,0 +1,177 @@
+//! The controllers a run or a benchmark can choose by name: the paper's navigator, the robust
+//! navigator and the classical baselines, all driving the same robot through the same plugin
+//! interface with the same sensors. Adding one is a file (its plugin) and a line in
+//! [`REGISTRY`].
+
+use std::path::PathBuf;
+
+use serde::de::DeserializeOwned;
+
+use crate::baselines;
+use crate::fuzzy::Controller;
+use crate::nav::{Navigator, NavigatorConfig, RobustConfig, RobustNavigator};
+use crate::ron_file::{self, FileError};
+use crate::sim::Plugin;
+
+/// A controller of the robot: a plugin that commands the wheels every control period, and says
+/// what it did.
+pub trait Driver: Plugin {
+    /// Lines for a run's summary (e.g. the time spent in each memory state).
+    fn report(&self) -> Vec<(&'static str, String)> {
+        Vec::new()
+    }
+}
+
+impl Driver for Navigator {
+    fn report(&self) -> Vec<(&'static str, String)> {
+        let p = self.state_periods;
+        let total = (p[0] + p[1] + p[2]).max(1) as f64;
+        let pct = |n: u64| 100.0 * n as f64 / total;
+        vec![("memory states", format!("0: {:.0}%  1: {:.0}%  2: {:.0}%", pct(p[0]), pct(p[1]), pct(p[2])))]
+    }
+}
+
+impl Driver for RobustNavigator {
+    fn report(&self) -> Vec<(&'static str, String)> {
+        RobustNavigator::report(self)
+    }
+}
+
+/// What a controller is built from: the fuzzy controller and the paper navigator's settings
+/// (for the neurofuzzy ones), and a RON file of the chosen controller's own settings.
+#[derive(Clone, Debug)]
+pub struct Choice {
+    /// The controller's name in [`REGISTRY`].
+    pub name: String,
+    /// The neurofuzzy controller (parameters and rules).
+    pub fuzzy: Controller,
+    /// The paper navigator's settings (memory, wheel model).
+    pub paper: NavigatorConfig,
+    /// The robust navigator's strategies to switch off.
+    pub without: Vec<String>,
+    /// A RON file with the controller's settings (its defaults otherwise).
+    pub config_file: Option<PathBuf>,
+}
+
+impl Choice {
+    /// The paper's navigator with its defaults.
+    pub fn paper() -> Self {
+        Choice::named("paper")
+    }
+
+    /// A controller with the default fuzzy controller and settings.
+    pub fn named(name: &str) -> Self {
+        Choice {
+            name: name.to_string(),
+            fuzzy: Controller::default(),
+            paper: NavigatorConfig::default(),
+            without: Vec::new(),
+            config_file: None,
+        }
+    }
+
+    /// The controller's settings: from its file, or its defaults.
+    pub fn settings<T: DeserializeOwned + Default>(&self) -> Result<T, ControllerError> {
+        match &self.config_file {
+            Some(path) => Ok(ron_file::load(path)?),
+            None => Ok(T::default()),
+        }
+    }
+}
+
+/// Why a controller cannot be built.
+#[derive(Debug, thiserror::Error)]
+pub enum ControllerError {
+    /// No controller of that name.
+    #[error("no controller `{0}` (there are: {names})", names = names().collect::<Vec<_>>().join(", "))]
+    Unknown(String),
+    /// The settings file is unreadable or wrong.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A strategy to switch off that the robust navigator does not have.
+    #[error("the robust navigator has no strategy `{0}` (it has: {list})", list = RobustConfig::STRATEGIES.join(", "))]
+    UnknownStrategy(String),
+    /// Options that apply to another controller.
+    #[error("{0}")]
+    Misplaced(String),
+}
+
+/// One registered controller.
+pub struct Entry {
+    /// Its name, as `--controller` takes it.
+    pub name: &'static str,
+    /// One line on what it is.
+    pub about: &'static str,
+    build: fn(&Choice) -> Result<Box<dyn Driver>, ControllerError>,
+}
+
+fn paper(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
+    if c.config_file.is_some() {
+        return Err(ControllerError::Misplaced(
+            "the paper navigator takes its settings as options (--no-memory, --wheel-model…), not a file"
+                .into(),
+        ));
+    }
+    Ok(Box::new(Navigator::new(c.fuzzy.clone(), c.paper.clone())))
+}
+
+fn robust(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
+    let mut config: RobustConfig = c.settings()?;
+    for s in &c.without {
+        config = config.without(s).ok_or_else(|| ControllerError::UnknownStrategy(s.clone()))?;
+    }
+    Ok(Box::new(RobustNavigator::new(c.fuzzy.clone(), config)))
+}
+
+/// Every controller, by name.
+pub const REGISTRY: &[Entry] = &[
+    Entry {
+        name: "paper",
+        about: "Zhu & Yang's neurofuzzy navigator with the state memory (the default)",
+        build: paper,
+    },
+    Entry {
+        name: "robust",
+        about: "the paper's controller with beyond-the-paper strategies (route, stall, approach)",
+        build: robust,
+    },
+    Entry {
+        name: "bug2",
+        about: "Bug2 (Lumelsky & Stepanov): M-line, boundary following, leave rule",
+        build: baselines::bug2::build,
+    },
+    Entry {
+        name: "vfh",
+        about: "VFH+ (Ulrich & Borenstein): certainty grid, polar histogram, valleys",
+        build: baselines::vfh::build,
+    },
+    Entry {
+        name: "dwa",
+        about: "Dynamic Window Approach (Fox, Burgard & Thrun) on sonar echo points",
+        build: baselines::dwa::build,
+    },
+    Entry {
+        name: "apf",
+        about: "artificial potential field (Khatib): attraction and echo repulsion",
+        build: baselines::apf::build,
+    },
+];
+
+/// The registered names.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    REGISTRY.iter().map(|e| e.name)
+}
+
+/// Builds the chosen controller (a fresh one, for one episode).
+pub fn build(choice: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
+    if !choice.without.is_empty() && choice.name != "robust" {
+        return Err(ControllerError::Misplaced(
+            "--without switches off strategies of the robust navigator only".into(),
+        ));
+    }
+    let entry = REGISTRY
+        .iter()
+        .find(|e| e.name == choice.name)
+        .ok_or_else(|| ControllerError::Unknown(choice.name.clone()))?;
+    (entry.build)(choice)
+}

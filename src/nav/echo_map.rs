@@ -1,0 +1,301 @@
+//! A short-term map of sonar echoes in the odometry frame: what the robot has sensed, kept by
+//! dead reckoning.
+//!
+//! A sonar reads the distance to the nearest obstacle point anywhere in its 25° cone. So every
+//! cell of the cone nearer than the reading is free (evidence against an obstacle), and the
+//! obstacle lies somewhere on the arc at the reading (evidence for one). The arc's middle part
+//! ([`EchoMapConfig::arc_share`] of the cone) is marked: where exactly on the arc the echo came
+//! from is not known, and marking the whole arc would close every gap narrower than the cone
+//! at that range. Evidence is a score per cell, clamped, and forgotten after
+//! [`EchoMapConfig::forget_after`] s without new evidence (movers move on; dead reckoning
+//! drifts). Unknown cells count as free.
+
+use super::dead_reckoning::OdomPose;
+use crate::planner::OccupancyGrid;
+use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, COUNT, MAX_RANGE, MIN_RANGE, RING_RADIUS};
+use crate::world::{Point, wrap_angle};
+
+/// How the map keeps evidence.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EchoMapConfig {
+    /// Cell size, m.
+    pub cell: f64,
+    /// The map covers a square of twice this around the start, m.
+    pub half_extent: f64,
+    /// Share of the cone's width, about its axis, marked as the echo.
+    pub arc_share: f64,
+    /// Evidence added by an echo, and removed by a pass of the cone through a cell.
+    pub hit: f32,
+    /// Evidence removed when a cone's reading shows a cell free.
+    pub miss: f32,
+    /// Evidence is clamped to ±this.
+    pub clamp: f32,
+    /// A cell is an obstacle when its evidence is above this.
+    pub occupied_above: f32,
+    /// Evidence older than this is forgotten, s.
+    pub forget_after: f64,
+    /// Free space is carved only this far, m (farther readings are the least precise).
+    pub carve_range: f64,
+}
+
+impl Default for EchoMapConfig {
+    fn default() -> Self {
+        EchoMapConfig {
+            cell: 0.1,
+            half_extent: 30.0,
+            arc_share: 1.0,
+            hit: 1.0,
+            miss: 0.5,
+            clamp: 4.0,
+            occupied_above: 0.5,
+            forget_after: 60.0,
+            carve_range: MAX_RANGE,
+        }
+    }
+}
+
+/// The map.
+#[derive(Clone, Debug)]
+pub struct EchoMap {
+    config: EchoMapConfig,
+    origin: Point,
+    n: usize,
+    evidence: Vec<f32>,
+    /// When each cell last got evidence, s.
+    stamp: Vec<f32>,
+    /// Cells that ever held an echo (the only ones that can be occupied), for planning.
+    touched: Vec<usize>,
+    now: f64,
+}
+
+impl EchoMap {
+    /// An empty map around the odometry frame's origin.
+    pub fn new(config: EchoMapConfig) -> Self {
+        let n = (2.0 * config.half_extent / config.cell).ceil().max(1.0) as usize;
+        let h = config.half_extent;
+        EchoMap {
+            config,
+            origin: Point::new(-h, -h),
+            n,
+            evidence: vec![0.0; n * n],
+            stamp: vec![f32::NEG_INFINITY; n * n],
+            touched: Vec::new(),
+            now: 0.0,
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &EchoMapConfig {
+        &self.config
+    }
+
+    fn index(&self, p: Point) -> Option<usize> {
+        let i = ((p.x - self.origin.x) / self.config.cell).floor();
+        let j = ((p.y - self.origin.y) / self.config.cell).floor();
+        (i >= 0.0 && j >= 0.0 && (i as usize) < self.n && (j as usize) < self.n)
+            .then(|| j as usize * self.n + i as usize)
+    }
+
+    fn centre(&self, k: usize) -> Point {
+        let c = self.config.cell;
+        Point::new(
+            self.origin.x + ((k % self.n) as f64 + 0.5) * c,
+            self.origin.y + ((k / self.n) as f64 + 0.5) * c,
+        )
+    }
+
+    fn current(&self, k: usize) -> f32 {
+        if self.now - self.stamp[k] as f64 > self.config.forget_after { 0.0 } else { self.evidence[k] }
+    }
+
+    fn add(&mut self, k: usize, delta: f32) {
+        let c = self.config.clamp;
+        let e = (self.current(k) + delta).clamp(-c, c);
+        if delta > 0.0 && self.stamp[k] == f32::NEG_INFINITY {
+            self.touched.push(k);
+        }
+        self.evidence[k] = e;
+        self.stamp[k] = self.now as f32;
+    }
+
+    /// Whether the map holds an obstacle at `p`.
+    pub fn occupied(&self, p: Point) -> bool {
+        self.index(p).is_some_and(|k| self.current(k) > self.config.occupied_above)
+    }
+
+    /// Whether an obstacle of the map lies within `r` m of `p`.
+    pub fn near_obstacle(&self, p: Point, r: f64) -> bool {
+        let c = self.config.cell;
+        let reach = (r / c).ceil() as i64;
+        let (Some(k), n) = (self.index(p), self.n as i64) else { return false };
+        let (ci, cj) = ((k % self.n) as i64, (k / self.n) as i64);
+        for dj in -reach..=reach {
+            for di in -reach..=reach {
+                let (i, j) = (ci + di, cj + dj);
+                if i < 0 || j < 0 || i >= n || j >= n {
+                    continue;
+                }
+                let k = (j * n + i) as usize;
+                if self.current(k) > self.config.occupied_above && self.centre(k).distance(p) <= r {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Forgets everything.
+    pub fn clear(&mut self) {
+        self.touched.clear();
+        self.evidence.iter_mut().for_each(|e| *e = 0.0);
+    }
+
+    /// Puts an obstacle (full evidence) on every cell within `r` m of `p`.
+    pub fn mark_obstacle(&mut self, p: Point, r: f64) {
+        let c = self.config.cell;
+        let steps = (r / c).ceil() as i64;
+        for dj in -steps..=steps {
+            for di in -steps..=steps {
+                let q = p + Point::new(di as f64 * c, dj as f64 * c);
+                if let Some(k) = self.index(q)
+                    && self.centre(k).distance(p) <= r.max(c / 2.0)
+                {
+                    let full = self.config.clamp;
+                    self.add(k, 2.0 * full);
+                }
+            }
+        }
+    }
+
+    /// The centres of the cells that hold an obstacle now.
+    pub fn obstacles(&self) -> impl Iterator<Item = Point> + '_ {
+        self.touched
+            .iter()
+            .filter(|&&k| self.current(k) > self.config.occupied_above)
+            .map(|&k| self.centre(k))
+    }
+
+    /// Takes one sweep of the nine sonars at `pose` (time `now`, s) into the map.
+    pub fn update(&mut self, pose: OdomPose, sonar: &[f64; COUNT], now: f64) {
+        self.now = now;
+        let half = (CONE_DEG / 2.0).to_radians();
+        let arc = half * self.config.arc_share;
+        let c = self.config.cell;
+        for (a_deg, &d) in ANGLES_DEG.iter().zip(sonar) {
+            let axis = pose.heading + a_deg.to_radians();
+            let origin = pose.to_odom(Point::from_angle(a_deg.to_radians()) * RING_RADIUS);
+            let echo = (MIN_RANGE..MAX_RANGE).contains(&d);
+            let reach = if echo { d + c } else { self.config.carve_range.min(MAX_RANGE) };
+            // The cone's bounding box, cell by cell.
+            let corners = [0.0, -half, half, -half / 2.0, half / 2.0]
+                .map(|o| origin + Point::from_angle(axis + o) * reach);
+            let (mut lo, mut hi) = (origin, origin);
+            for p in corners {
+                (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(p.x), lo.y.min(p.y), hi.x.max(p.x), hi.y.max(p.y));
+            }
+            let mut y = lo.y.div_euclid(c) * c + c / 2.0;
+            while y <= hi.y {
+                let mut x = lo.x.div_euclid(c) * c + c / 2.0;
+                while x <= hi.x {
+                    let p = Point::new(x, y);
+                    let v = p - origin;
+                    let r = v.norm();
+                    let off = wrap_angle(v.angle() - axis).abs();
+                    if let Some(k) = self.index(p) {
+                        if echo && (r - d).abs() <= c * 0.75 && off <= arc {
+                            self.add(k, self.config.hit);
+                        } else if off <= half
+                            && r < if echo { d - c * 0.75 } else { reach }
+                            && r <= self.config.carve_range
+                        {
+                            // Shown free: nothing in the cone is nearer than the reading.
+                            self.add(k, -self.config.miss);
+                        }
+                    }
+                    x += c;
+                }
+                y += c;
+            }
+        }
+    }
+
+    /// The map's obstacles inflated by `inflate` m, as a grid over the rectangle holding `a`
+    /// and `b` with `margin` m around (clipped to the map).
+    pub(crate) fn planning_grid(&self, a: Point, b: Point, inflate: f64, margin: f64) -> OccupancyGrid {
+        let c = self.config.cell;
+        // The map is square: one range clips both axes.
+        let clip = |v: f64| v.clamp(self.origin.x, self.origin.x + self.n as f64 * c);
+        let lo = Point::new(clip(a.x.min(b.x) - margin), clip(a.y.min(b.y) - margin));
+        let hi = Point::new(clip(a.x.max(b.x) + margin), clip(a.y.max(b.y) + margin));
+        let (nx, ny) =
+            (((hi.x - lo.x) / c).ceil().max(1.0) as usize, ((hi.y - lo.y) / c).ceil().max(1.0) as usize);
+        let mut grid = OccupancyGrid::new(lo, c, nx, ny);
+        let reach = (inflate / c).ceil() as i64;
+        for p in self.obstacles() {
+            let (ci, cj) = (((p.x - lo.x) / c).floor() as i64, ((p.y - lo.y) / c).floor() as i64);
+            for dj in -reach..=reach {
+                for di in -reach..=reach {
+                    let (i, j) = (ci + di, cj + dj);
+                    if i < 0 || j < 0 || i >= nx as i64 || j >= ny as i64 {
+                        continue;
+                    }
+                    // Blocked when the cell's centre is within `inflate` of the obstacle cell's.
+                    if ((di * di + dj * dj) as f64).sqrt() * c <= inflate {
+                        grid.blocked[j as usize * nx + i as usize] = true;
+                    }
+                }
+            }
+        }
+        grid
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sweep(front: f64) -> [f64; COUNT] {
+        let mut s = [MAX_RANGE; COUNT];
+        s[4] = front;
+        s
+    }
+
+    #[test]
+    fn an_echo_marks_its_arc_and_the_cone_before_it_stays_free() {
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        let pose = OdomPose::default();
+        m.update(pose, &sweep(1.0), 0.0);
+        // The front sensor sits at (0.1, 0): its echo at 1 m is at x ≈ 1.1.
+        assert!(m.occupied(Point::new(1.1, 0.0)));
+        assert!(!m.occupied(Point::new(0.6, 0.0)), "nearer than the echo: free");
+        assert!(!m.occupied(Point::new(1.1, 0.21)), "off the marked middle of the arc");
+        // Seen again from closer with nothing there (the obstacle moved): carved free.
+        for t in 1..4 {
+            m.update(pose, &sweep(MAX_RANGE), t as f64);
+        }
+        assert!(!m.occupied(Point::new(1.1, 0.0)));
+        // A cell seen free takes more than one echo to hold an obstacle again (a phantom part of
+        // an arc seldom gets two).
+        m.update(pose, &sweep(1.0), 10.0);
+        assert!(!m.occupied(Point::new(1.1, 0.0)));
+        m.update(pose, &sweep(1.0), 10.1);
+        assert!(m.occupied(Point::new(1.1, 0.0)));
+        // Forgotten after a minute without evidence.
+        m.update(OdomPose { heading: std::f64::consts::PI, ..pose }, &sweep(MAX_RANGE), 80.0);
+        assert!(!m.occupied(Point::new(1.1, 0.0)), "forgotten");
+    }
+
+    #[test]
+    fn the_planning_grid_inflates_the_echoes() {
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.update(OdomPose::default(), &sweep(1.0), 0.0);
+        let g = m.planning_grid(Point::new(0.0, 0.0), Point::new(3.0, 0.0), 0.2, 1.0);
+        let (i, j) = g.cell_floor(1.1, 0.0);
+        assert!(g.blocked[j * g.nx + i]);
+        let (i, j) = g.cell_floor(1.1, 0.28);
+        assert!(g.blocked[j * g.nx + i], "within 0.2 m of the marked arc");
+        let (i, j) = g.cell_floor(0.5, 0.0);
+        assert!(!g.blocked[j * g.nx + i]);
+    }
+}

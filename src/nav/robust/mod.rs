@@ -1,0 +1,237 @@
+//! The robust navigator: the paper's controller (eq 20, Table I) still drives, with strategies
+//! beyond the paper around it, each its own switchable part measured on and off on every suite
+//! (README, "The robust navigator"):
+//! - [`route`]: a short-term map of sonar echoes by dead reckoning ([`crate::nav::echo_map`])
+//!   and the way to the target through it; the controller steers for a point on that way;
+//! - [`stall`]: leaving places where the robot makes no headway;
+//! - [`approach`]: yielding to echoes that close in (movers);
+//! - [`guard`]: moving only where the sonars vouch for the way (no blind backing up, no
+//!   driving into the strip ahead);
+//! - the paper's state memory, off by default (the route takes its place).
+//!
+//! It uses only what the paper's robot has: the nine sonars, the target's distance and
+//! bearing, and the wheel odometry.
+
+pub mod approach;
+pub mod guard;
+pub mod route;
+pub mod stall;
+
+use serde::{Deserialize, Serialize};
+
+use self::approach::{Approach, ApproachConfig};
+use self::guard::GuardConfig;
+use self::route::{Route, RouteConfig};
+use self::stall::{Escape, Stall, StallConfig};
+use super::channels;
+use super::dead_reckoning::DeadReckoning;
+use super::echo_map::{EchoMap, EchoMapConfig};
+use super::memory::{MemoryConfig, StateMemory};
+use super::navigator::{publish_io, raw_inputs};
+use super::wheel_model::WheelSpeedModel;
+use crate::fuzzy::{Controller, Inputs};
+use crate::robot::io::{Odometry, WheelCommand};
+use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
+use crate::sim::{ControlContext, Plugin};
+
+/// Wheel speed of the escape's turn on the spot, m/s.
+const ESCAPE_TURN_SPEED: f64 = 0.05;
+
+/// The robust navigator's settings: the paper's controller and wheel model, and each strategy
+/// (`None` switches it off).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobustConfig {
+    /// How accelerations become wheel speeds (the paper navigator's default).
+    pub wheel_model: WheelSpeedModel,
+    /// Lowest wheel-speed command, m/s.
+    pub min_wheel_speed: f64,
+    /// The echo map the route plans on.
+    pub map: EchoMapConfig,
+    /// The way through the echo map.
+    pub route: Option<RouteConfig>,
+    /// Leaving stalls.
+    pub stall: Option<StallConfig>,
+    /// Yielding to approaching echoes.
+    pub approach: Option<ApproachConfig>,
+    /// The paper's state memory (when there is no route).
+    pub memory: Option<MemoryConfig>,
+    /// Moving only where the sonars vouch for the way.
+    pub guard: Option<GuardConfig>,
+}
+
+impl Default for RobustConfig {
+    fn default() -> Self {
+        RobustConfig {
+            wheel_model: WheelSpeedModel::default(),
+            min_wheel_speed: -MAX_WHEEL_SPEED,
+            map: EchoMapConfig::default(),
+            route: Some(RouteConfig::default()),
+            stall: Some(StallConfig::default()),
+            approach: Some(ApproachConfig::default()),
+            memory: None,
+            guard: Some(GuardConfig::default()),
+        }
+    }
+}
+
+impl RobustConfig {
+    /// The strategies by name, as the ablation switches them off.
+    pub const STRATEGIES: [&'static str; 5] = ["route", "stall", "approach", "guard", "memory"];
+
+    /// These settings with one strategy switched off (or on, for `memory`).
+    pub fn without(mut self, strategy: &str) -> Option<Self> {
+        match strategy {
+            "route" => self.route = None,
+            "stall" => self.stall = None,
+            "approach" => self.approach = None,
+            "guard" => self.guard = None,
+            "memory" => self.memory = self.memory.is_none().then(MemoryConfig::default),
+            _ => return None,
+        }
+        Some(self)
+    }
+}
+
+/// The robust navigator plugin.
+pub struct RobustNavigator {
+    controller: Controller,
+    config: RobustConfig,
+    odometry: DeadReckoning,
+    map: EchoMap,
+    route: Option<Route>,
+    stall: Option<Stall>,
+    approach: Option<Approach>,
+    memory: Option<StateMemory>,
+    strengths: Vec<f64>,
+    last_odometry: Option<Odometry>,
+}
+
+impl RobustNavigator {
+    /// A navigator driving with `controller` (the paper's, eq 20 and all 48 rules, by default).
+    pub fn new(controller: Controller, config: RobustConfig) -> Self {
+        RobustNavigator {
+            strengths: vec![0.0; controller.rules().len()],
+            controller,
+            odometry: DeadReckoning::new(),
+            map: EchoMap::new(config.map),
+            route: config.route.map(Route::new),
+            stall: config.stall.map(Stall::new),
+            approach: config.approach.map(Approach::new),
+            memory: config.memory.map(StateMemory::new),
+            last_odometry: None,
+            config,
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &RobustConfig {
+        &self.config
+    }
+
+    /// The echo map so far.
+    pub fn map(&self) -> &EchoMap {
+        &self.map
+    }
+
+    /// The route's planned way (odometry frame), if the route strategy is on.
+    pub fn route_path(&self) -> &[crate::world::Point] {
+        self.route.as_ref().map_or(&[], |r| r.path())
+    }
+
+    /// What each strategy did: route plans and plans without a way, stalls, periods yielded.
+    pub fn report(&self) -> Vec<(&'static str, String)> {
+        let mut out = Vec::new();
+        if let Some(r) = &self.route {
+            out.push(("route plans", format!("{} ({} without a way)", r.plans, r.failures)));
+        }
+        if let Some(s) = &self.stall {
+            out.push(("stalls left", s.stalls.to_string()));
+        }
+        if let Some(a) = &self.approach {
+            out.push(("periods yielded", a.yields.to_string()));
+        }
+        out
+    }
+}
+
+impl Plugin for RobustNavigator {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        let s = *ctx.sim.sensors();
+        let (dt, now) = (ctx.sim.control_dt(), ctx.sim.time());
+        // Dead reckoning over the period just ended, at the mean of its two wheel readings.
+        if let Some(prev) = self.last_odometry.replace(s.odometry) {
+            let mean = Odometry {
+                left: 0.5 * (prev.left + s.odometry.left),
+                right: 0.5 * (prev.right + s.odometry.right),
+            };
+            self.odometry.update(mean, dt);
+        }
+        let pose = self.odometry.pose();
+        self.map.update(pose, &s.sonar, now);
+        let target = self.odometry.target(s.target);
+
+        let route_bearing = self
+            .route
+            .as_mut()
+            .and_then(|r| r.subgoal(&mut self.map, pose, target, now))
+            .map(|goal| pose.bearing_to(goal));
+        let bearing = match (route_bearing, &mut self.memory) {
+            (Some(b), _) => b,
+            (None, Some(m)) => m.update(s.groups, s.target).bearing,
+            (None, None) => s.target.bearing,
+        };
+        let escape = match &mut self.stall {
+            Some(stall) => {
+                let ahead = guard::corridor_clearance(&s.sonar, 0.03);
+                let (escape, mark) = stall.update(pose, bearing, ahead, now);
+                if let Some(spot) = mark {
+                    self.map.mark_obstacle(spot, 0.12);
+                }
+                escape
+            }
+            None => Escape::None,
+        };
+        let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
+        let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
+        let mut command = match escape {
+            Escape::None => self.config.wheel_model.command(
+                accel,
+                *ctx.command,
+                s.odometry,
+                dt,
+                self.config.min_wheel_speed,
+            ),
+            Escape::Turn(side) => {
+                WheelCommand { left: -side * ESCAPE_TURN_SPEED, right: side * ESCAPE_TURN_SPEED }
+            }
+            Escape::Forward(v) => WheelCommand { left: v, right: v },
+        };
+        if let Some(g) = &self.config.guard {
+            command = guard::guard(command, &s.sonar, g);
+        }
+        let turn_rate = (s.odometry.right - s.odometry.left) / WHEEL_BASE;
+        let yielding = self
+            .approach
+            .as_mut()
+            .is_some_and(|a| a.update(&s.sonar, s.odometry.speed(), turn_rate, dt, now));
+        if yielding {
+            // Stop, but keep turning as the controller asks.
+            let mean = 0.5 * (command.left + command.right);
+            (command.left, command.right) = (command.left - mean, command.right - mean);
+        }
+        *ctx.command = command;
+
+        let t = &mut *ctx.telemetry;
+        publish_io(t, &inputs, &accel);
+        t.set(&channels::TARGET_BEARING_SENSED, s.target.bearing);
+        t.set(&channels::YIELDING, yielding as u8 as f64);
+        let escaping = match escape {
+            Escape::None => 0.0,
+            Escape::Turn(_) => 1.0,
+            Escape::Forward(_) => 2.0,
+        };
+        t.set(&channels::ESCAPE, escaping);
+        t.set_array(&channels::RULE_STRENGTHS, &self.strengths);
+    }
+}

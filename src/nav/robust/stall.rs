@@ -1,0 +1,169 @@
+//! Stall: leaving the places where the robot stops making headway.
+//!
+//! Why: the rule base has equilibria where its outputs cancel (facing a cluster with the target
+//! beyond it, rules 45 and 47 balance; between close obstacles on both sides the braking and
+//! turning rules leave both accelerations at zero), and then the robot stands still with its
+//! way free. The robot is stalled when its dead-reckoned position has stayed within
+//! `min_progress` m of where it was `window` s ago (standing, rocking or turning on the spot
+//! alike). It then escapes as recovery behaviours of mobile-robot stacks do: the spot it was
+//! facing (`block_ahead` m ahead; 0 for none) becomes an obstacle on the map, so the route is
+//! planned round it; the robot turns on the spot towards that way (at most `turn_for` s), and
+//! drives straight on slowly for `forward_for` s while the strip ahead is clear for
+//! `front_clear` m; then the controller has the robot again, out of the equilibrium.
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use crate::nav::dead_reckoning::OdomPose;
+use crate::world::Point;
+
+/// Settings of the stall strategy.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StallConfig {
+    /// How long the robot may stay within `min_progress` before it counts as stalled, s.
+    pub window: f64,
+    /// Headway that counts, m.
+    pub min_progress: f64,
+    /// Longest turn towards the way, s.
+    pub turn_for: f64,
+    /// The turn ends when the way is within this angle of the heading, rad.
+    pub aligned: f64,
+    /// Time driven straight on after the turn, s.
+    pub forward_for: f64,
+    /// Speed of that drive, m/s.
+    pub forward_speed: f64,
+    /// The drive stops when the strip ahead of the robot is clear for less than this, m.
+    pub front_clear: f64,
+    /// Where an obstacle is put, ahead of the stalled robot, m (0: none).
+    pub block_ahead: f64,
+}
+
+impl Default for StallConfig {
+    fn default() -> Self {
+        StallConfig {
+            window: 8.0,
+            min_progress: 0.15,
+            turn_for: 5.0,
+            aligned: 0.2,
+            forward_for: 3.0,
+            forward_speed: 0.06,
+            front_clear: 0.1,
+            block_ahead: 0.4,
+        }
+    }
+}
+
+/// What the stall strategy asks for this period.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Escape {
+    /// Nothing: the controller drives.
+    None,
+    /// Turn on the spot, counter-clockwise if positive.
+    Turn(f64),
+    /// Drive straight on at this speed, m/s.
+    Forward(f64),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    Watching,
+    Turning { until: f64 },
+    Forward { until: f64 },
+}
+
+/// The stall strategy's state.
+#[derive(Clone, Debug)]
+pub struct Stall {
+    config: StallConfig,
+    history: VecDeque<(f64, Point)>,
+    phase: Phase,
+    /// Stalls detected so far.
+    pub stalls: u64,
+}
+
+impl Stall {
+    /// A detector with no history.
+    pub fn new(config: StallConfig) -> Self {
+        Stall { config, history: VecDeque::new(), phase: Phase::Watching, stalls: 0 }
+    }
+
+    fn stalled(&mut self, pose: OdomPose, now: f64) -> bool {
+        self.history.push_back((now, pose.position));
+        while self.history.front().is_some_and(|(t, _)| now - t > self.config.window) {
+            self.history.pop_front();
+        }
+        let Some(&(t0, p0)) = self.history.front() else { return false };
+        now - t0 >= self.config.window - 1e-9
+            && self.history.iter().all(|(_, p)| p.distance(p0) < self.config.min_progress)
+    }
+
+    /// Takes the period's pose, the bearing of the way (rad, robot frame) and how far the strip
+    /// ahead is clear (m); returns what to do, and where to put an obstacle when a stall begins.
+    pub fn update(&mut self, pose: OdomPose, way: f64, front: f64, now: f64) -> (Escape, Option<Point>) {
+        let c = self.config;
+        match self.phase {
+            Phase::Watching => {
+                if !self.stalled(pose, now) {
+                    return (Escape::None, None);
+                }
+                self.stalls += 1;
+                self.history.clear();
+                self.phase = Phase::Turning { until: now + c.turn_for };
+                let mark = (c.block_ahead > 0.0).then(|| pose.to_odom(Point::new(c.block_ahead, 0.0)));
+                (Escape::Turn(way.signum()), mark)
+            }
+            Phase::Turning { until } => {
+                if way.abs() > c.aligned && now < until {
+                    return (Escape::Turn(way.signum()), None);
+                }
+                self.phase = Phase::Forward { until: now + c.forward_for };
+                self.update(pose, way, front, now)
+            }
+            Phase::Forward { until } => {
+                if front > c.front_clear && now < until {
+                    return (Escape::Forward(c.forward_speed), None);
+                }
+                self.phase = Phase::Watching;
+                self.history.clear();
+                (Escape::None, None)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stalled_robot_turns_to_its_way_drives_on_and_is_left_to_the_controller() {
+        let c = StallConfig::default();
+        let mut s = Stall::new(c);
+        let pose = |x: f64| OdomPose { position: Point::new(x, 0.0), heading: 0.0 };
+        // Rocking back and forth by 5 cm: stalled once the window is full.
+        let mut k = 0;
+        let started = loop {
+            let t = k as f64 * 0.1;
+            let (e, _) = s.update(pose(0.05 * (t * 2.0).sin()), 1.0, 2.0, t);
+            if e != Escape::None {
+                break t;
+            }
+            k += 1;
+            assert!(k < 200, "never stalled");
+        };
+        assert!((started - c.window).abs() < 0.11, "{started}");
+        assert_eq!(s.stalls, 1);
+        // Turning left towards the way (bearing +1 rad) until it is within the alignment...
+        assert_eq!(s.update(pose(0.0), 0.5, 2.0, started + 0.1).0, Escape::Turn(1.0));
+        // ...then straight on while the front is clear, for `forward_for` s.
+        assert_eq!(s.update(pose(0.0), 0.1, 2.0, started + 0.2).0, Escape::Forward(c.forward_speed));
+        assert_eq!(s.update(pose(0.0), 0.1, 0.05, started + 0.3).0, Escape::None, "something ahead ends it");
+        // Driving at 5 cm/s: never stalled.
+        let mut s = Stall::new(c);
+        assert!(
+            (0..600).all(|k| s.update(pose(0.005 * k as f64), 0.0, 2.0, k as f64 * 0.1).0 == Escape::None)
+        );
+    }
+}
