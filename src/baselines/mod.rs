@@ -21,13 +21,10 @@ use crate::world::Point;
 /// The largest turn rate of the drive (one wheel forwards, one backwards at full speed), rad/s.
 pub const MAX_TURN_RATE: f64 = 2.0 * MAX_WHEEL_SPEED / WHEEL_BASE;
 
-/// Wheel speeds for a forward speed `v` (m/s) and a turn rate `omega` (rad/s); when a wheel
-/// would exceed the bound, both are scaled down together, so the path's curvature is kept.
+/// Wheel speeds for a forward speed `v` (m/s) and a turn rate `omega` (rad/s), curvature kept
+/// within the wheels' bound ([`WheelCommand::from_motion`]).
 pub fn wheels(v: f64, omega: f64) -> WheelCommand {
-    let (l, r) = (v - omega * WHEEL_BASE / 2.0, v + omega * WHEEL_BASE / 2.0);
-    let over = l.abs().max(r.abs()) / MAX_WHEEL_SPEED;
-    let k = if over > 1.0 { 1.0 / over } else { 1.0 };
-    WheelCommand { left: l * k, right: r * k }
+    WheelCommand::from_motion(v, omega)
 }
 
 /// The pose by dead reckoning, updated every control period from the odometer (at the mean of

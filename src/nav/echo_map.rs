@@ -49,7 +49,7 @@ impl Default for EchoMapConfig {
             miss: 0.5,
             clamp: 4.0,
             occupied_above: 0.5,
-            forget_after: 60.0,
+            forget_after: 300.0,
             carve_range: MAX_RANGE,
         }
     }
@@ -143,6 +143,24 @@ impl EchoMap {
             }
         }
         false
+    }
+
+    /// The centres of the obstacle cells within `r` m of `p`.
+    pub fn obstacles_near(&self, p: Point, r: f64) -> impl Iterator<Item = Point> + '_ {
+        let c = self.config.cell;
+        let reach = (r / c).ceil() as i64;
+        let n = self.n as i64;
+        let centre = self.index(p).map(|k| ((k % self.n) as i64, (k / self.n) as i64));
+        (-reach..=reach)
+            .flat_map(move |dj| (-reach..=reach).map(move |di| (di, dj)))
+            .filter_map(move |(di, dj)| {
+                let (ci, cj) = centre?;
+                let (i, j) = (ci + di, cj + dj);
+                (i >= 0 && j >= 0 && i < n && j < n).then_some((j * n + i) as usize)
+            })
+            .filter(move |&k| self.current(k) > self.config.occupied_above)
+            .map(move |k| self.centre(k))
+            .filter(move |q| q.distance(p) <= r)
     }
 
     /// Forgets everything.
@@ -281,8 +299,8 @@ mod tests {
         assert!(!m.occupied(Point::new(1.1, 0.0)));
         m.update(pose, &sweep(1.0), 10.1);
         assert!(m.occupied(Point::new(1.1, 0.0)));
-        // Forgotten after a minute without evidence.
-        m.update(OdomPose { heading: std::f64::consts::PI, ..pose }, &sweep(MAX_RANGE), 80.0);
+        // Forgotten after five minutes without evidence.
+        m.update(OdomPose { heading: std::f64::consts::PI, ..pose }, &sweep(MAX_RANGE), 320.0);
         assert!(!m.occupied(Point::new(1.1, 0.0)), "forgotten");
     }
 

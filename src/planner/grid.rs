@@ -23,18 +23,46 @@ impl OccupancyGrid {
         OccupancyGrid { origin, res, nx, ny, blocked: vec![false; nx * ny] }
     }
 
-    /// Frees every cell whose centre is within `r` of `c`.
-    pub fn clear_disc(&mut self, c: Point, r: f64) {
-        let (i0, j0) = self.cell_floor(c.x - r, c.y - r);
-        let (i1, j1) = self.cell_floor(c.x + r, c.y + r);
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                let k = j * self.nx + i;
-                if self.centre(k).distance(c) <= r {
-                    self.blocked[k] = false;
+    /// Whether the segment from `a` to `b` crosses only free cells, not counting those within
+    /// one cell of `a` (where the robot may stand inside an inflated echo).
+    pub fn line_of_sight_from(&self, a: Point, b: Point) -> bool {
+        let len = a.distance(b);
+        let steps = (len / (self.res / 2.0)).ceil().max(1.0) as usize;
+        (0..=steps)
+            .map(|k| a.lerp(b, k as f64 / steps as f64))
+            .filter(|p| p.distance(a) > self.res)
+            .all(|p| !self.blocked_at(p))
+    }
+
+    /// Whether the cell holding `p` is blocked (outside the grid counts as blocked).
+    pub fn blocked_at(&self, p: Point) -> bool {
+        let (fx, fy) = ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
+        if fx < 0.0 || fy < 0.0 || fx >= self.nx as f64 || fy >= self.ny as f64 {
+            return true;
+        }
+        self.blocked[fy as usize * self.nx + fx as usize]
+    }
+
+    /// The centre of the free cell nearest to `p`, within `reach` m.
+    pub fn nearest_free(&self, p: Point, reach: f64) -> Option<Point> {
+        let steps = (reach / self.res).ceil() as i64;
+        let (ci, cj) = self.cell_floor(p.x, p.y);
+        let mut best: Option<(f64, Point)> = None;
+        for dj in -steps..=steps {
+            for di in -steps..=steps {
+                let (i, j) = (ci as i64 + di, cj as i64 + dj);
+                if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
+                    continue;
+                }
+                let k = j as usize * self.nx + i as usize;
+                let c = self.centre(k);
+                let d = c.distance(p);
+                if !self.blocked[k] && d <= reach && best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, c));
                 }
             }
         }
+        best.map(|(_, c)| c)
     }
 
     /// The cell containing a point, clamped to the grid.

@@ -13,6 +13,19 @@ pub struct WheelCommand {
     pub right: f64,
 }
 
+impl WheelCommand {
+    /// The wheel speeds for a forward speed `v` (m/s) and a turn rate `omega` (rad/s); when a
+    /// wheel would exceed the bound, both are scaled down together, so the path's curvature is
+    /// kept.
+    pub fn from_motion(v: f64, omega: f64) -> Self {
+        use super::{MAX_WHEEL_SPEED, WHEEL_BASE};
+        let (l, r) = (v - omega * WHEEL_BASE / 2.0, v + omega * WHEEL_BASE / 2.0);
+        let over = l.abs().max(r.abs()) / MAX_WHEEL_SPEED;
+        let k = if over > 1.0 { 1.0 / over } else { 1.0 };
+        WheelCommand { left: l * k, right: r * k }
+    }
+}
+
 /// The three sonar groups of the paper, each the minimum of its three sensors, m.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SonarGroups {

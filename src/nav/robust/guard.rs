@@ -4,13 +4,19 @@
 //! behind, so in clutter the robot backed into cylinders it had never seen; and the rules
 //! react to the three group minima, not to what lies in the strip the robot's disc will sweep,
 //! so near a cylinder at the front-side the robot still drove into it. The guard caps the
-//! forward speed by the clearance of that strip (the robot's width plus `margin`, straight ahead,
-//! from each cone's whole arc): full speed from `slow` m, nothing below `stop` m; and it lets the
-//! robot back up no faster than `max_reverse`. Turning on the spot is always allowed: a disc that
-//! turns in place touches nothing new.
+//! forward speed by the clearance of that strip (the robot's width plus `margin`, straight
+//! ahead): full speed from `slow` m, nothing below `stop` m; and it lets the robot back up no
+//! faster than `max_reverse`. The strip's clearance is taken from the echo map, where sweeps from
+//! many poses have told which part of each arc holds the echo (one sweep alone closes every gap
+//! narrower than a cone at that range), less what the current sweep shows free (a cone's
+//! reading clears everything nearer in it); within `near` m, from the current sweep's echoes,
+//! each anywhere on its arc. Turning on the spot is always allowed: a
+//! disc that turns in place touches nothing new.
 
 use serde::{Deserialize, Serialize};
 
+use crate::nav::dead_reckoning::OdomPose;
+use crate::nav::echo_map::EchoMap;
 use crate::robot::io::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, COUNT, MAX_RANGE, RING_RADIUS};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
@@ -28,55 +34,82 @@ pub struct GuardConfig {
     pub slow: f64,
     /// Fastest backing up (mean wheel speed), m/s.
     pub max_reverse: f64,
+    /// Within this of the disc, the current sweep decides, m.
+    pub near: f64,
 }
 
 impl Default for GuardConfig {
     fn default() -> Self {
-        GuardConfig { margin: 0.03, stop: 0.05, slow: 0.4, max_reverse: 0.0 }
+        GuardConfig { margin: 0.03, stop: 0.05, slow: 0.4, max_reverse: 0.0, near: 0.1 }
     }
 }
 
-/// How far ahead of the robot's disc the strip it would sweep driving straight on is known
-/// clear, m (up to [`LOOK_AHEAD`]). A cone's reading `d` shows its part of the strip free up to
-/// `d` from the sensor; beyond it the echo may be anywhere on the arc, so that part counts as
-/// taken.
-pub fn corridor_clearance(sonar: &[f64; COUNT], margin: f64) -> f64 {
+/// How far ahead of the robot's disc the strip it would sweep driving straight on is clear of
+/// the current sweep's echoes, m (up to `look`): each echo may be anywhere on its cone's arc.
+pub fn corridor_clearance(sonar: &[f64; COUNT], margin: f64, look: f64) -> f64 {
     let half = (CONE_DEG / 2.0).to_radians();
     let width = ROBOT_RADIUS + margin;
-    let cones: Vec<(Point, f64, f64)> = ANGLES_DEG
-        .iter()
-        .zip(sonar)
-        .filter(|(_, d)| **d < MAX_RANGE)
-        .map(|(a, &d)| (Point::from_angle(a.to_radians()) * RING_RADIUS, a.to_radians(), d))
-        .collect();
-    let mut clear = LOOK_AHEAD;
-    for k in 0..=6 {
-        let y = -width + 2.0 * width * k as f64 / 6.0;
-        let edge = (ROBOT_RADIUS * ROBOT_RADIUS - y.abs().min(ROBOT_RADIUS).powi(2)).sqrt();
-        let mut x = edge;
-        while x - edge < clear {
-            let p = Point::new(x, y);
-            let taken = cones.iter().any(|&(o, axis, d)| {
-                let v = p - o;
-                v.norm() >= d && crate::world::wrap_angle(v.angle() - axis).abs() <= half
-            });
-            if taken {
-                clear = clear.min(x - edge);
-                break;
+    let mut clear = look;
+    for (a, &d) in ANGLES_DEG.iter().zip(sonar) {
+        if d >= MAX_RANGE {
+            continue;
+        }
+        let axis = a.to_radians();
+        let origin = Point::from_angle(axis) * RING_RADIUS;
+        for k in 0..=8 {
+            let p = origin + Point::from_angle(axis - half + 2.0 * half * k as f64 / 8.0) * d;
+            if p.y.abs() < width && p.x > 0.0 {
+                // Ahead of the disc's front edge at this lateral offset.
+                let edge = (ROBOT_RADIUS * ROBOT_RADIUS - p.y.abs().min(ROBOT_RADIUS).powi(2)).sqrt();
+                clear = clear.min(p.x - edge);
             }
-            x += 0.01;
         }
     }
-    clear
+    clear.max(0.0)
 }
 
 /// How far ahead the guard looks, m.
 pub const LOOK_AHEAD: f64 = 1.0;
 
-/// The command with its forward speed capped by the clearance and its backing up limited.
-pub fn guard(command: WheelCommand, sonar: &[f64; COUNT], c: &GuardConfig) -> WheelCommand {
+/// Whether the current sweep shows `p` (robot frame) free: inside some cone, nearer than that
+/// cone's reading.
+fn shown_free(sonar: &[f64; COUNT], p: Point) -> bool {
+    let half = (CONE_DEG / 2.0).to_radians();
+    ANGLES_DEG.iter().zip(sonar).any(|(a, &d)| {
+        let axis = a.to_radians();
+        let v = p - Point::from_angle(axis) * RING_RADIUS;
+        v.norm() < d - 0.02 && crate::world::wrap_angle(v.angle() - axis).abs() <= half
+    })
+}
+
+/// How far ahead of the robot's disc the strip is clear of the map's obstacles that the current
+/// sweep does not show free, m (up to [`LOOK_AHEAD`]).
+pub fn map_clearance(map: &EchoMap, pose: OdomPose, sonar: &[f64; COUNT], margin: f64) -> f64 {
+    let width = ROBOT_RADIUS + margin;
+    let mut clear = LOOK_AHEAD;
+    for q in map.obstacles_near(pose.position, LOOK_AHEAD + width + ROBOT_RADIUS) {
+        // The cell's centre in the robot frame.
+        let p = (q - pose.position).rotated(-pose.heading);
+        if p.x > 0.0 && p.y.abs() < width && !shown_free(sonar, p) {
+            let edge = (ROBOT_RADIUS * ROBOT_RADIUS - p.y.abs().min(ROBOT_RADIUS).powi(2)).sqrt();
+            clear = clear.min((p.x - edge).max(0.0));
+        }
+    }
+    clear
+}
+
+/// The command with its forward speed capped by the clearance ahead (the map's, and within
+/// `near` the sweep's own) and its backing up limited.
+pub fn guard(
+    command: WheelCommand,
+    sonar: &[f64; COUNT],
+    map: &EchoMap,
+    pose: OdomPose,
+    c: &GuardConfig,
+) -> WheelCommand {
     let (mean, half_diff) = (0.5 * (command.left + command.right), 0.5 * (command.right - command.left));
-    let clear = corridor_clearance(sonar, c.margin);
+    let sweep = corridor_clearance(sonar, c.margin, c.near);
+    let clear = if sweep < c.near { sweep } else { map_clearance(map, pose, sonar, c.margin) };
     let cap = MAX_WHEEL_SPEED * ((clear - c.stop) / (c.slow - c.stop)).clamp(0.0, 1.0);
     let mean = mean.min(cap).max(-c.max_reverse);
     WheelCommand { left: mean - half_diff, right: mean + half_diff }
@@ -89,34 +122,40 @@ mod tests {
     #[test]
     fn the_strip_ahead_caps_the_speed_and_reversing_is_stopped() {
         let free = [MAX_RANGE; COUNT];
-        assert_eq!(corridor_clearance(&free, 0.03), LOOK_AHEAD);
-        // An echo 0.3 m ahead of the front sensor: the strip is known free for 0.275 m.
+        assert_eq!(corridor_clearance(&free, 0.03, LOOK_AHEAD), LOOK_AHEAD);
+        // An echo 0.3 m ahead of the front sensor: the strip is clear for 0.275 m.
         let mut ahead = free;
         ahead[4] = 0.3;
         assert!(
-            (corridor_clearance(&ahead, 0.03) - 0.275).abs() < 0.011,
+            (corridor_clearance(&ahead, 0.03, LOOK_AHEAD) - 0.275).abs() < 1e-9,
             "{}",
-            corridor_clearance(&ahead, 0.03)
+            corridor_clearance(&ahead, 0.03, LOOK_AHEAD)
         );
-        // An echo at 80° on the left, 0.3 m out: its cone does not reach the strip.
+        // An echo at 80° on the left, 0.3 m out: beside the strip, not in it.
         let mut beside = free;
         beside[8] = 0.3;
-        assert_eq!(corridor_clearance(&beside, 0.03), LOOK_AHEAD);
+        assert_eq!(corridor_clearance(&beside, 0.03, LOOK_AHEAD), LOOK_AHEAD);
         // Close at 40° on the left: in the strip.
         let mut front_side = free;
         front_side[6] = 0.04;
-        assert!(corridor_clearance(&front_side, 0.03) < 0.05);
+        assert!(corridor_clearance(&front_side, 0.03, LOOK_AHEAD) < 0.05);
         let c = GuardConfig::default();
+        let pose = OdomPose::default();
+        let mut map = EchoMap::new(crate::nav::echo_map::EchoMapConfig::default());
         let full = WheelCommand { left: 0.15, right: 0.15 };
-        assert_eq!(guard(full, &free, &c), full);
-        let capped = guard(full, &ahead, &c);
+        assert_eq!(guard(full, &free, &map, pose, &c), full);
+        // The echo ahead, on the map: the same 0.275 m, to within half a 10 cm cell's diagonal.
+        map.update(pose, &ahead, 0.0);
+        let on_map = map_clearance(&map, pose, &ahead, 0.03);
+        assert!((on_map - 0.275).abs() <= 0.071, "{on_map}");
+        let capped = guard(full, &ahead, &map, pose, &c);
         assert!(capped.left < 0.15 && capped.left > 0.0 && capped.left == capped.right, "{capped:?}");
-        let stopped = guard(WheelCommand { left: 0.1, right: 0.14 }, &front_side, &c);
+        let stopped = guard(WheelCommand { left: 0.1, right: 0.14 }, &front_side, &map, pose, &c);
         assert!(
             (stopped.left + 0.02).abs() < 1e-12 && (stopped.right - 0.02).abs() < 1e-12,
             "turns on the spot: {stopped:?}"
         );
-        let back = guard(WheelCommand { left: -0.15, right: -0.1 }, &free, &c);
+        let back = guard(WheelCommand { left: -0.15, right: -0.1 }, &free, &map, pose, &c);
         assert!((back.left + back.right).abs() < 1e-12, "no backing up: {back:?}");
     }
 }

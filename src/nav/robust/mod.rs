@@ -5,6 +5,8 @@
 //!   and the way to the target through it; the controller steers for a point on that way;
 //! - [`stall`]: leaving places where the robot makes no headway;
 //! - [`approach`]: yielding to echoes that close in (movers);
+//! - [`pursuit`]: driving along the route by pure pursuit where Table I's avoidance would
+//!   turn away from it;
 //! - [`guard`]: moving only where the sonars vouch for the way (no blind backing up, no
 //!   driving into the strip ahead);
 //! - the paper's state memory, off by default (the route takes its place).
@@ -14,6 +16,7 @@
 
 pub mod approach;
 pub mod guard;
+pub mod pursuit;
 pub mod route;
 pub mod stall;
 
@@ -21,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use self::approach::{Approach, ApproachConfig};
 use self::guard::GuardConfig;
+use self::pursuit::PursuitConfig;
 use self::route::{Route, RouteConfig};
 use self::stall::{Escape, Stall, StallConfig};
 use super::channels;
@@ -50,6 +54,8 @@ pub struct RobustConfig {
     pub map: EchoMapConfig,
     /// The way through the echo map.
     pub route: Option<RouteConfig>,
+    /// Driving along the route by pure pursuit.
+    pub pursuit: Option<PursuitConfig>,
     /// Leaving stalls.
     pub stall: Option<StallConfig>,
     /// Yielding to approaching echoes.
@@ -67,6 +73,7 @@ impl Default for RobustConfig {
             min_wheel_speed: -MAX_WHEEL_SPEED,
             map: EchoMapConfig::default(),
             route: Some(RouteConfig::default()),
+            pursuit: Some(PursuitConfig::default()),
             stall: Some(StallConfig::default()),
             approach: Some(ApproachConfig::default()),
             memory: None,
@@ -77,12 +84,13 @@ impl Default for RobustConfig {
 
 impl RobustConfig {
     /// The strategies by name, as the ablation switches them off.
-    pub const STRATEGIES: [&'static str; 5] = ["route", "stall", "approach", "guard", "memory"];
+    pub const STRATEGIES: [&'static str; 6] = ["route", "pursuit", "stall", "approach", "guard", "memory"];
 
     /// These settings with one strategy switched off (or on, for `memory`).
     pub fn without(mut self, strategy: &str) -> Option<Self> {
         match strategy {
             "route" => self.route = None,
+            "pursuit" => self.pursuit = None,
             "stall" => self.stall = None,
             "approach" => self.approach = None,
             "guard" => self.guard = None,
@@ -129,6 +137,11 @@ impl RobustNavigator {
         &self.config
     }
 
+    /// The pose by dead reckoning.
+    pub fn pose(&self) -> super::dead_reckoning::OdomPose {
+        self.odometry.pose()
+    }
+
     /// The echo map so far.
     pub fn map(&self) -> &EchoMap {
         &self.map
@@ -171,11 +184,8 @@ impl Plugin for RobustNavigator {
         self.map.update(pose, &s.sonar, now);
         let target = self.odometry.target(s.target);
 
-        let route_bearing = self
-            .route
-            .as_mut()
-            .and_then(|r| r.subgoal(&mut self.map, pose, target, now))
-            .map(|goal| pose.bearing_to(goal));
+        let route_goal = self.route.as_mut().and_then(|r| r.subgoal(&mut self.map, pose, target, now));
+        let route_bearing = route_goal.map(|goal| pose.bearing_to(goal));
         let bearing = match (route_bearing, &mut self.memory) {
             (Some(b), _) => b,
             (None, Some(m)) => m.update(s.groups, s.target).bearing,
@@ -183,7 +193,8 @@ impl Plugin for RobustNavigator {
         };
         let escape = match &mut self.stall {
             Some(stall) => {
-                let ahead = guard::corridor_clearance(&s.sonar, 0.03);
+                let ahead = guard::map_clearance(&self.map, pose, &s.sonar, 0.03)
+                    .min(guard::corridor_clearance(&s.sonar, 0.03, 0.1));
                 let (escape, mark) = stall.update(pose, bearing, ahead, now);
                 if let Some(spot) = mark {
                     self.map.mark_obstacle(spot, 0.12);
@@ -194,21 +205,24 @@ impl Plugin for RobustNavigator {
         };
         let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
-        let mut command = match escape {
-            Escape::None => self.config.wheel_model.command(
+        let mut command = match (escape, route_goal, &self.config.pursuit) {
+            (Escape::None, Some(goal), Some(p)) => {
+                pursuit::command((goal - pose.position).rotated(-pose.heading), p)
+            }
+            (Escape::None, ..) => self.config.wheel_model.command(
                 accel,
                 *ctx.command,
                 s.odometry,
                 dt,
                 self.config.min_wheel_speed,
             ),
-            Escape::Turn(side) => {
+            (Escape::Turn(side), ..) => {
                 WheelCommand { left: -side * ESCAPE_TURN_SPEED, right: side * ESCAPE_TURN_SPEED }
             }
-            Escape::Forward(v) => WheelCommand { left: v, right: v },
+            (Escape::Forward(v), ..) => WheelCommand { left: v, right: v },
         };
         if let Some(g) = &self.config.guard {
-            command = guard::guard(command, &s.sonar, g);
+            command = guard::guard(command, &s.sonar, &self.map, pose, g);
         }
         let turn_rate = (s.odometry.right - s.odometry.left) / WHEEL_BASE;
         let yielding = self

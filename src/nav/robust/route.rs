@@ -44,6 +44,8 @@ impl Default for RouteConfig {
 pub struct Route {
     config: RouteConfig,
     path: Vec<Point>,
+    /// The grid of the latest plan, to keep the point ahead in sight.
+    grid: Option<crate::planner::OccupancyGrid>,
     planned_at: f64,
     /// Plans made, and plans that found no way.
     pub plans: u64,
@@ -99,13 +101,23 @@ impl Route {
             self.planned_at = now;
             self.plans += 1;
             let inflate = ROBOT_RADIUS + self.config.margin;
-            let mut grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
-            // The robot may stand within the inflation of an echo: it can always leave the way
-            // it came, so its own surroundings are taken as free.
-            grid.clear_disc(here, inflate);
-            match grid.search(here, target, self.config.goal_radius.max(map.config().cell)) {
-                Ok(plan) => self.path = plan.points,
-                Err(_) => {
+            let grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
+            // The robot may stand within the inflation of an echo: the way starts by leaving it
+            // for the nearest free cell (away from the echo), not through it.
+            let start =
+                if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
+            let plan = start
+                .map(|s| (s, grid.clone().search(s, target, self.config.goal_radius.max(map.config().cell))));
+            self.grid = Some(grid);
+            match plan {
+                Some((s, Ok(plan))) => {
+                    self.path = if s == here {
+                        plan.points
+                    } else {
+                        std::iter::once(here).chain(plan.points).collect()
+                    };
+                }
+                _ => {
                     self.failures += 1;
                     self.path.clear();
                     map.clear();
@@ -113,11 +125,21 @@ impl Route {
                 }
             }
         }
-        Some(self.ahead(here))
+        // The point ahead, brought nearer until the way to it is clear: pursuing a point beyond a
+        // corner would cut the corner into the obstacle.
+        let mut look = self.config.lookahead;
+        loop {
+            let p = self.ahead(here, look);
+            let visible = self.grid.as_ref().is_none_or(|g| g.line_of_sight_from(here, p));
+            if visible || look <= 0.2 {
+                return Some(p);
+            }
+            look -= 0.1;
+        }
     }
 
     /// The point `lookahead` m along the path beyond the robot's projection on it.
-    fn ahead(&self, at: Point) -> Point {
+    fn ahead(&self, at: Point, lookahead: f64) -> Point {
         let path = &self.path;
         // The segment nearest the robot.
         let (mut seg, mut best) = (0, f64::INFINITY);
@@ -128,7 +150,7 @@ impl Route {
             }
         }
         let (mut p, _) = at.project_on_segment(path[seg], path[seg + 1]);
-        let mut left = self.config.lookahead;
+        let mut left = lookahead;
         for &next in &path[seg + 1..] {
             let len = p.distance(next);
             if len >= left {

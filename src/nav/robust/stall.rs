@@ -7,9 +7,12 @@
 //! `min_progress` m of where it was `window` s ago (standing, rocking or turning on the spot
 //! alike). It then escapes as recovery behaviours of mobile-robot stacks do: the spot it was
 //! facing (`block_ahead` m ahead; 0 for none) becomes an obstacle on the map, so the route is
-//! planned round it; the robot turns on the spot towards that way (at most `turn_for` s), and
-//! drives straight on slowly for `forward_for` s while the strip ahead is clear for
-//! `front_clear` m; then the controller has the robot again, out of the equilibrium.
+//! planned round it; the robot turns on the spot towards that way (at most `turn_for` s); if the
+//! way is not open there (the strip ahead clear for less than `open` m: the map's way may run
+//! through a wall it has not seen), it goes on turning the same way until the strip is open
+//! (at most `seek_for` s); it then drives straight on slowly for
+//! `forward_for` s while the strip ahead is clear for `front_clear` m; then the controller has
+//! the robot again, out of the equilibrium.
 
 use std::collections::VecDeque;
 
@@ -30,6 +33,10 @@ pub struct StallConfig {
     pub turn_for: f64,
     /// The turn ends when the way is within this angle of the heading, rad.
     pub aligned: f64,
+    /// The strip ahead counts as open when clear for this, m.
+    pub open: f64,
+    /// Longest turn looking for an open strip, s.
+    pub seek_for: f64,
     /// Time driven straight on after the turn, s.
     pub forward_for: f64,
     /// Speed of that drive, m/s.
@@ -47,6 +54,8 @@ impl Default for StallConfig {
             min_progress: 0.15,
             turn_for: 5.0,
             aligned: 0.2,
+            open: 0.3,
+            seek_for: 12.0,
             forward_for: 3.0,
             forward_speed: 0.06,
             front_clear: 0.1,
@@ -70,6 +79,7 @@ pub enum Escape {
 enum Phase {
     Watching,
     Turning { until: f64 },
+    Seeking { until: f64, side: f64 },
     Forward { until: f64 },
 }
 
@@ -118,6 +128,20 @@ impl Stall {
                 if way.abs() > c.aligned && now < until {
                     return (Escape::Turn(way.signum()), None);
                 }
+                self.phase = if front >= c.open {
+                    Phase::Forward { until: now + c.forward_for }
+                } else {
+                    Phase::Seeking {
+                        until: now + c.seek_for,
+                        side: if way == 0.0 { 1.0 } else { way.signum() },
+                    }
+                };
+                self.update(pose, way, front, now)
+            }
+            Phase::Seeking { until, side } => {
+                if front < c.open && now < until {
+                    return (Escape::Turn(side), None);
+                }
                 self.phase = Phase::Forward { until: now + c.forward_for };
                 self.update(pose, way, front, now)
             }
@@ -160,6 +184,26 @@ mod tests {
         // ...then straight on while the front is clear, for `forward_for` s.
         assert_eq!(s.update(pose(0.0), 0.1, 2.0, started + 0.2).0, Escape::Forward(c.forward_speed));
         assert_eq!(s.update(pose(0.0), 0.1, 0.05, started + 0.3).0, Escape::None, "something ahead ends it");
+        // Stalled facing a wall the way runs through: aligned, but the strip is not open, so it
+        // turns on (the same side) until it is, then drives.
+        let mut k = 0;
+        let t0 = started + 0.3;
+        let started = loop {
+            let t = t0 + k as f64 * 0.1;
+            if s.update(pose(0.0), -0.05, 0.1, t).0 != Escape::None {
+                break t;
+            }
+            k += 1;
+            assert!(k < 200, "never stalled again");
+        };
+        assert_eq!(s.stalls, 2);
+        assert_eq!(
+            s.update(pose(0.0), -0.05, 0.1, started + 0.1).0,
+            Escape::Turn(-1.0),
+            "seeks to the way's side"
+        );
+        assert_eq!(s.update(pose(0.0), -0.5, 0.2, started + 5.0).0, Escape::Turn(-1.0), "still closed");
+        assert_eq!(s.update(pose(0.0), -0.9, 0.5, started + 5.1).0, Escape::Forward(c.forward_speed), "open");
         // Driving at 5 cm/s: never stalled.
         let mut s = Stall::new(c);
         assert!(
