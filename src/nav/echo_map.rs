@@ -44,7 +44,7 @@ impl Default for EchoMapConfig {
         EchoMapConfig {
             cell: 0.1,
             half_extent: 30.0,
-            arc_share: 1.0,
+            arc_share: 0.5,
             hit: 1.0,
             miss: 0.5,
             clamp: 4.0,
@@ -221,7 +221,9 @@ impl EchoMap {
                     let r = v.norm();
                     let off = wrap_angle(v.angle() - axis).abs();
                     if let Some(k) = self.index(p) {
-                        if echo && (r - d).abs() <= c * 0.75 && off <= arc {
+                        // A cell holds the echo if any of it is on the marked arc: near the
+                        // sensor a cell spans more angle than the arc, and its centre may not.
+                        if echo && (r - d).abs() <= c * 0.75 && off <= arc + (0.5 * c / r.max(c)).atan() {
                             self.add(k, self.config.hit);
                         } else if off <= half
                             && r < if echo { d - c * 0.75 } else { reach }
