@@ -67,7 +67,14 @@ impl Apf {
         let attract =
             if d <= c.attract_cap { to_goal * c.attract } else { to_goal * (c.attract * c.attract_cap / d) };
         let mut repel = Point::default();
+        // Each obstacle point counts once, however many sweeps saw it: the echoes of the last
+        // `keep_for` s, one per 5 cm cell (else the repulsion grows with the time spent facing
+        // an obstacle, not with the obstacle).
+        let mut seen = std::collections::HashSet::new();
         for e in self.echoes.points() {
+            if !seen.insert(((e.x / 0.05).floor() as i64, (e.y / 0.05).floor() as i64)) {
+                continue;
+            }
             let away = at - e;
             let rho = (away.norm() - ROBOT_RADIUS).max(0.01);
             if rho < c.influence {

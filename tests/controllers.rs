@@ -1,0 +1,200 @@
+//! The controllers beyond the paper, in the simulated world: the robust navigator and the
+//! Bug2, VFH+, DWA and APF baselines, each built by name as `nfnav --controller` builds it.
+//! Every assertion is on the simulation's outcome (positions, contacts, time), not on what a
+//! controller believes.
+
+mod support;
+
+use neurofuzzy_nav::baselines::bug2::{Bug2, Bug2Config};
+use neurofuzzy_nav::controllers::{self, Choice};
+use neurofuzzy_nav::generate::{self, Kind};
+use neurofuzzy_nav::nav::RobustConfig;
+use neurofuzzy_nav::ron_file::RonFile;
+use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::world::{Point, World};
+
+use support::{repo, world, world_from};
+
+/// Runs `world` with the controller `name` (its defaults): the outcome, the robot's path and
+/// where the target was at the end.
+fn drive(name: &str, world: &World) -> (Outcome, Vec<Point>, Point) {
+    drive_with(Choice::named(name), world)
+}
+
+fn drive_with(choice: Choice, world: &World) -> (Outcome, Vec<Point>, Point) {
+    let mut driver = controllers::build(&choice).unwrap();
+    let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
+    let mut path = vec![sim.robot().position];
+    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+        path.push(sim.robot().position);
+    }
+    path.push(sim.robot().position);
+    (sim.outcome().unwrap().clone(), path, sim.target_position())
+}
+
+/// Reached, untouched, and within the reach radius of the target at the end.
+fn assert_reached_safely(name: &str, world: &World) {
+    let (o, path, target) = drive(name, world);
+    assert!(o.reached, "{name} in {}: {}", world.name, o.summary());
+    assert_eq!(o.collisions, 0, "{name} in {}: {:?}", world.name, o.contacts);
+    let end = *path.last().unwrap();
+    assert!(end.distance(target) <= world.reach_radius + 0.01, "{name}: ends {end:?}, target {target:?}");
+}
+
+const EMPTY: &str = r#"World(
+    name: "empty",
+    robot: (position: (1.0, 1.0), heading_deg: 90.0),
+    target: Fixed((6.0, 4.0)),
+    obstacles: [],
+    time_limit: 300.0,
+    reach_radius: 0.2,
+)"#;
+
+/// A 3 m wall across the straight line from the start to the target, 0.4 m of it on one side of
+/// the line, in a 10 m box.
+const SINGLE_WALL: &str = r#"World(
+    name: "single_wall",
+    robot: (position: (1.0, 5.0), heading_deg: 0.0),
+    target: Fixed((8.0, 5.0)),
+    obstacles: [
+        Polyline(points: [(4.5, 4.6), (4.5, 7.6)], thickness: 0.2),
+        Polyline(points: [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0), (0.0, 0.0)], thickness: 0.2),
+    ],
+    time_limit: 600.0,
+    reach_radius: 0.2,
+)"#;
+
+/// The target inside a closed box.
+const WALLED_IN: &str = r#"World(
+    name: "walled_in",
+    robot: (position: (1.0, 5.0), heading_deg: 0.0),
+    target: Fixed((7.0, 5.0)),
+    obstacles: [
+        Polyline(points: [(6.0, 4.0), (8.0, 4.0), (8.0, 6.0), (6.0, 6.0), (6.0, 4.0)], thickness: 0.2),
+        Polyline(points: [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0), (0.0, 0.0)], thickness: 0.2),
+    ],
+    time_limit: 900.0,
+    reach_radius: 0.2,
+)"#;
+
+const BASELINES: [&str; 4] = ["bug2", "vfh", "dwa", "apf"];
+
+#[test]
+fn every_baseline_reaches_the_target_in_an_empty_world() {
+    let w = world_from(EMPTY);
+    for name in BASELINES {
+        assert_reached_safely(name, &w);
+    }
+}
+
+#[test]
+fn every_baseline_gets_round_a_single_wall_without_contact() {
+    let w = world_from(SINGLE_WALL);
+    for name in BASELINES {
+        assert_reached_safely(name, &w);
+    }
+}
+
+#[test]
+fn bug2_gets_out_of_the_u_trap() {
+    assert_reached_safely("bug2", &world("u_trap"));
+}
+
+#[test]
+fn bug2_solves_a_maze_of_the_maze_suite() {
+    // World 16 of `benches/suites/maze.ron` (seed 1): the first Bug2 solves in the suite's run.
+    let maze = generate::generate(&Kind::default_named("maze").unwrap(), 1, 16).unwrap();
+    assert_reached_safely("bug2", &maze);
+}
+
+#[test]
+fn bug2_says_a_walled_in_target_is_unreachable_and_stops() {
+    let w = world_from(WALLED_IN);
+    let mut bug2 = Bug2::new(Bug2Config::default());
+    let mut sim = Simulation::new(&w, SimConfig::default()).unwrap();
+    let o = sim.run(&mut [&mut bug2 as &mut dyn Plugin]);
+    assert!(bug2.unreachable(), "{}", o.summary());
+    assert!(!o.reached);
+    assert_eq!(o.collisions, 0, "{:?}", o.contacts);
+    // It went round the box once and stopped, long before the time limit.
+    assert!(o.time_s < 0.8 * w.time_limit, "{}", o.time_s);
+    assert!(
+        o.path_length_m > 8.0,
+        "a lap of the 2 m box at a distance, and the way there: {}",
+        o.path_length_m
+    );
+}
+
+#[test]
+fn apf_is_trapped_by_a_wall_across_the_middle_of_its_way() {
+    // The same 3 m wall with the line through its middle: attraction and repulsion balance in
+    // front of it (no echo within the influence distance pushes sideways), and APF stays there.
+    let w = world_from(&SINGLE_WALL.replace("(4.5, 4.6), (4.5, 7.6)", "(4.5, 3.5), (4.5, 6.5)"));
+    let (o, path, _) = drive("apf", &w);
+    assert!(!o.reached && o.dead_cycle, "{}", o.summary());
+    assert_eq!(o.collisions, 0, "{:?}", o.contacts);
+    let end = *path.last().unwrap();
+    assert!(end.x < 4.5 && (end.y - 5.0).abs() < 1.0, "stays before the wall: {end:?}");
+}
+
+#[test]
+fn apf_is_trapped_in_the_u_trap() {
+    // The potential field's known failure (Koren & Borenstein 1991): inside the U, attraction
+    // and repulsion balance and the robot stays there.
+    let w = world("u_trap");
+    let (o, path, _) = drive("apf", &w);
+    assert!(!o.reached, "{}", o.summary());
+    assert_eq!(o.collisions, 0, "{:?}", o.contacts);
+    let end = *path.last().unwrap();
+    assert!((8.0..12.0).contains(&end.x) && (7.0..13.0).contains(&end.y), "ends inside the U: {end:?}");
+}
+
+#[test]
+fn every_controller_is_deterministic() {
+    let w = world_from(SINGLE_WALL);
+    for name in ["robust", "bug2", "vfh", "dwa", "apf"] {
+        let (_, a, _) = drive(name, &w);
+        let (_, b, _) = drive(name, &w);
+        assert!(
+            a.len() == b.len()
+                && a.iter()
+                    .zip(&b)
+                    .all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits()),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn robust_reaches_every_paper_world_without_contact() {
+    for name in ["training", "u_trap", "complex_static", "target_line", "target_circle", "moving_obstacles"] {
+        assert_reached_safely("robust", &world(name));
+    }
+}
+
+#[test]
+fn robust_gets_past_the_cylinder_cluster_where_the_paper_stalls() {
+    let w = World::load(&repo("tests/fixtures/worlds/cylinder_cluster.ron")).unwrap();
+    // The paper's navigator: stands before the block, never reaching, the memory never engaged.
+    let (paper, path, _) = drive("paper", &w);
+    assert!(!paper.reached && paper.dead_cycle, "{}", paper.summary());
+    assert_eq!(paper.collisions, 0);
+    let end = *path.last().unwrap();
+    assert!(end.x < 4.0 && end.distance(Point::new(8.0, 5.0)) > 4.0, "stalled before the block: {end:?}");
+    assert!(paper.path_length_m < 8.0, "{}", paper.path_length_m);
+    // The robust navigator gets round it.
+    assert_reached_safely("robust", &w);
+}
+
+#[test]
+fn robust_leaves_the_u_trap_without_the_state_memory() {
+    let config = RobustConfig::default();
+    assert!(config.memory.is_none(), "the robust navigator's default has the paper's memory off");
+    let w = world("u_trap");
+    assert_reached_safely("robust", &w);
+    // And switching its strategies off one at a time shows which one does it: without the
+    // route it is caught like the paper's navigator without memory.
+    let choice = Choice { without: vec!["route".into()], ..Choice::named("robust") };
+    let (o, _, _) = drive_with(choice, &w);
+    assert!(!o.reached, "without the route: {}", o.summary());
+}
