@@ -7,20 +7,11 @@ use std::path::PathBuf;
 
 use serde::de::DeserializeOwned;
 
-use crate::baselines;
+use crate::baselines::{apf::Apf, bug2::Bug2, dwa::Dwa, vfh::Vfh};
 use crate::fuzzy::Controller;
 use crate::nav::{Navigator, NavigatorConfig, RobustConfig, RobustNavigator};
 use crate::ron_file::{self, FileError};
-use crate::sim::Plugin;
-
-/// A controller of the robot: a plugin that commands the wheels every control period, and says
-/// what it did.
-pub trait Driver: Plugin {
-    /// Lines for a run's summary (e.g. the time spent in each memory state).
-    fn report(&self) -> Vec<(&'static str, String)> {
-        Vec::new()
-    }
-}
+pub use crate::sim::Driver;
 
 impl Driver for Navigator {
     fn report(&self) -> Vec<(&'static str, String)> {
@@ -138,22 +129,22 @@ pub const REGISTRY: &[Entry] = &[
     Entry {
         name: "bug2",
         about: "Bug2 (Lumelsky & Stepanov): M-line, boundary following, leave rule",
-        build: baselines::bug2::build,
+        build: |c| Ok(Box::new(Bug2::new(c.settings()?))),
     },
     Entry {
         name: "vfh",
         about: "VFH+ (Ulrich & Borenstein): certainty grid, polar histogram, valleys",
-        build: baselines::vfh::build,
+        build: |c| Ok(Box::new(Vfh::new(c.settings()?))),
     },
     Entry {
         name: "dwa",
         about: "Dynamic Window Approach (Fox, Burgard & Thrun) on sonar echo points",
-        build: baselines::dwa::build,
+        build: |c| Ok(Box::new(Dwa::new(c.settings()?))),
     },
     Entry {
         name: "apf",
         about: "artificial potential field (Khatib): attraction and echo repulsion",
-        build: baselines::apf::build,
+        build: |c| Ok(Box::new(Apf::new(c.settings()?))),
     },
 ];
 

@@ -10,9 +10,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{EchoMemory, MAX_TURN_RATE, Odometer, wheels};
-use crate::controllers::{Choice, ControllerError, Driver};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::sim::{ControlContext, Plugin};
+use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of the potential field.
@@ -84,11 +83,6 @@ impl Apf {
         }
         attract + repel
     }
-}
-
-/// Builds the potential field from a choice.
-pub fn build(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
-    Ok(Box::new(Apf::new(c.settings()?)))
 }
 
 impl Plugin for Apf {

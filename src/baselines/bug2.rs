@@ -14,10 +14,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::{MAX_TURN_RATE, Odometer, wheels};
-use crate::controllers::{Choice, ControllerError, Driver};
 use crate::robot::MAX_WHEEL_SPEED;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
-use crate::sim::{ControlContext, Plugin};
+use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of Bug2.
@@ -183,11 +182,6 @@ impl Bug2 {
             }
         }
     }
-}
-
-/// Builds Bug2 from a choice.
-pub fn build(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
-    Ok(Box::new(Bug2::new(c.settings()?)))
 }
 
 impl Plugin for Bug2 {

@@ -13,9 +13,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{EchoMemory, MAX_TURN_RATE, Odometer, wheels};
-use crate::controllers::{Choice, ControllerError, Driver};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS, WHEEL_BASE};
-use crate::sim::{ControlContext, Plugin};
+use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of the dynamic window.
@@ -140,11 +139,6 @@ impl Dwa {
         }
         best.map(|(_, v, w)| (v, w))
     }
-}
-
-/// Builds the DWA controller from a choice.
-pub fn build(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
-    Ok(Box::new(Dwa::new(c.settings()?)))
 }
 
 impl Plugin for Dwa {

@@ -17,11 +17,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::{MAX_TURN_RATE, Odometer, wheels};
-use crate::controllers::{Choice, ControllerError, Driver};
 use crate::nav::dead_reckoning::OdomPose;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::sim::{ControlContext, Plugin};
+use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of VFH+.
@@ -264,11 +263,6 @@ impl Vfh {
         self.previous = Some(angle);
         Some(angle)
     }
-}
-
-/// Builds the VFH+ controller from a choice.
-pub fn build(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
-    Ok(Box::new(Vfh::new(c.settings()?)))
 }
 
 impl Plugin for Vfh {

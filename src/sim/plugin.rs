@@ -31,6 +31,15 @@ pub trait Plugin {
     fn on_finish(&mut self, _sim: &Simulation, _outcome: &Outcome) {}
 }
 
+/// A controller of the robot: a plugin that commands the wheels every control period, and says
+/// what it did (for a run's summary). Every controller `nfnav --controller` can choose is one.
+pub trait Driver: Plugin {
+    /// Lines for a run's summary (e.g. the time spent in each memory state).
+    fn report(&self) -> Vec<(&'static str, String)> {
+        Vec::new()
+    }
+}
+
 /// A closure is a plugin that acts every control period, as bevy's `Fn(&mut App)` is a plugin:
 /// `|ctx: &mut ControlContext| *ctx.command = WheelCommand { left: 0.1, right: 0.1 }` drives
 /// straight on.
