@@ -5,7 +5,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use super::{Record, Status};
+use super::{Failure, Record, Status};
 
 /// One line of the summary table.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,6 +34,8 @@ pub struct SummaryRow {
     pub mean_barn_score: Option<f64>,
     /// Whether any world ran with more than one seed (intervals are then shown).
     pub replicated: bool,
+    /// Failed episodes by category, in [`Failure::ALL`]'s order.
+    pub failures: [usize; 6],
 }
 
 impl SummaryRow {
@@ -108,6 +110,7 @@ impl Summary {
                     mean_path_ratio: mean(&ratios),
                     mean_barn_score: mean(&scores),
                     replicated: g.iter().any(|r| r.replicate > 0),
+                    failures: Failure::ALL.map(|c| g.iter().filter(|r| r.failure == Some(c)).count()),
                 }
             })
             .collect();
@@ -192,6 +195,36 @@ impl fmt::Display for Summary {
         line(f, &header.map(String::from))?;
         for row in &rows {
             line(f, row)?;
+        }
+        // Why the failed episodes failed, in counts.
+        let mut header = vec!["navigator".to_string(), "suite".to_string(), "failed".to_string()];
+        header.extend(Failure::ALL.map(|c| c.name().to_string()));
+        let rows: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let mut cells = vec![r.label.clone(), r.suite.clone(), (r.ran() - r.successes).to_string()];
+                cells.extend(r.failures.map(|n| n.to_string()));
+                cells
+            })
+            .collect();
+        let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+        for row in &rows {
+            for (w, cell) in widths.iter_mut().zip(row) {
+                *w = (*w).max(cell.chars().count());
+            }
+        }
+        writeln!(f)?;
+        for cells in std::iter::once(&header).chain(&rows) {
+            for (i, (cell, w)) in cells.iter().zip(&widths).enumerate() {
+                let pad = " ".repeat(w - cell.chars().count());
+                if i < 2 {
+                    write!(f, "{cell}{pad}")?
+                } else {
+                    write!(f, "{pad}{cell}")?
+                }
+                write!(f, "{}", if i + 1 < cells.len() { "  " } else { "\n" })?;
+            }
         }
         Ok(())
     }
