@@ -68,11 +68,7 @@ impl CrossingParams {
     pub(super) fn draw(&self, rng: &mut ChaCha8Rng) -> Result<World, GenerateError> {
         self.check()?;
         let l = self.arena;
-        let start = Point::new(2.0, rng.random_range(0.35 * l..0.65 * l));
-        let target = Point::new(l - 2.0, rng.random_range(0.35 * l..0.65 * l));
-        let heading = (target.y - start.y).atan2(target.x - start.x).to_degrees();
-        let mut w = super::world(start, heading, target, self.reach_radius);
-        w.obstacles.push(super::arena(l, l, 0.2));
+        let (mut w, start, target) = super::across_arena(rng, l, 2.0, (0.35, 0.65), self.reach_radius);
         let (dx, dy) = (target.x - start.x, target.y - start.y);
         let len = dx.hypot(dy);
         let (ux, uy) = (dx / len, dy / len);

@@ -240,6 +240,25 @@ pub(crate) fn world(start: Point, heading_deg: f64, target: Point, reach_radius:
     }
 }
 
+/// A square arena of side `l` walled in, with the start `margin` m from its left wall and the
+/// target as far from its right one, each at a random height within `band` (shares of `l`), the
+/// robot facing the target: the frame of the traps and crossing worlds. Returns the world, the
+/// start and the target.
+pub(crate) fn across_arena(
+    rng: &mut ChaCha8Rng,
+    l: f64,
+    margin: f64,
+    band: (f64, f64),
+    reach_radius: f64,
+) -> (World, Point, Point) {
+    let start = Point::new(margin, rng.random_range(band.0 * l..band.1 * l));
+    let target = Point::new(l - margin, rng.random_range(band.0 * l..band.1 * l));
+    let heading = (target.y - start.y).atan2(target.x - start.x).to_degrees();
+    let mut w = world(start, heading, target, reach_radius);
+    w.obstacles.push(arena(l, l, 0.2));
+    (w, start, target)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -90,11 +90,7 @@ impl TrapParams {
     pub(super) fn draw(&self, rng: &mut ChaCha8Rng) -> Result<World, GenerateError> {
         self.check()?;
         let l = self.arena;
-        let start = Point::new(1.5, rng.random_range(0.3 * l..0.7 * l));
-        let target = Point::new(l - 1.5, rng.random_range(0.3 * l..0.7 * l));
-        let heading = (target.y - start.y).atan2(target.x - start.x).to_degrees();
-        let mut w = super::world(start, heading, target, self.reach_radius);
-        w.obstacles.push(super::arena(l, l, 0.2));
+        let (mut w, start, target) = super::across_arena(rng, l, 1.5, (0.3, 0.7), self.reach_radius);
         let mut placed: Vec<(Point, f64)> = Vec::new();
         for _ in 0..self.count.draw(rng) {
             // A few tries to find a free place for this trap; skipped if there is none.
