@@ -2,12 +2,12 @@
 //! to (15, 3) and back, the robot starting at (10, 18) heading along +x. Writes
 //! `dynamic_target.rrd` for the Rerun viewer and prints the outcome.
 //!
-//! `cargo run --release --example dynamic_target [OUT.rrd]`
+//! `cargo run --release --example dynamic_target [OUT.rrd] [--controller NAME]` (NAME as for
+//! `nfnav --controller`: `paper`, the default, `robust`, `bug2`, `vfh`, `dwa`, `apf`)
 
 use std::path::{Path, PathBuf};
 
-use neurofuzzy_nav::fuzzy::Controller;
-use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
@@ -19,23 +19,45 @@ pub fn layout() -> rerun_log::Layout {
     rerun_log::blueprint::dashboard("")
 }
 
-/// Runs the episode into `out`; returns its outcome and the number of physics steps.
+/// Runs the episode with the paper's navigator into `out`; returns its outcome and the number of
+/// physics steps.
+#[allow(dead_code)] // used by the test that includes this file
 pub fn record(out: &Path) -> Result<(Outcome, u64), Box<dyn std::error::Error>> {
+    record_with(out, "paper")
+}
+
+/// Runs the episode with the controller `name` into `out`.
+pub fn record_with(out: &Path, name: &str) -> Result<(Outcome, u64), Box<dyn std::error::Error>> {
     let world = World::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/target_line.ron")))?;
-    // paper_tuned parameters (eq 20), all 48 rules, state memory on, relative wheel-speed model.
-    let mut navigator = Navigator::new(Controller::default(), NavigatorConfig::default());
+    // `paper`: paper_tuned parameters (eq 20), all 48 rules, state memory on, relative wheel-speed model.
+    let mut driver = controllers::build(&Choice::named(name))?;
     let mut logger = RerunLogger::new(rerun_log::save_to(out, "dynamic_target")?);
     let mut sim = Simulation::new(&world, SimConfig::default())?;
-    let outcome = sim.run(&mut [&mut navigator as &mut dyn Plugin, &mut logger]);
+    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin, &mut logger]);
     logger.finish()?;
     Ok((outcome, sim.step_count()))
 }
 
 #[allow(dead_code)] // a test includes this file for `record` and `layout`
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args().nth(1).map_or_else(|| PathBuf::from("dynamic_target.rrd"), PathBuf::from);
-    let (outcome, steps) = record(&out)?;
-    println!("Fig 14: target moving on a line (5, 3) ↔ (15, 3), robot from (10, 18)");
+    let mut args = std::env::args().skip(1);
+    let (mut out, mut name) = (PathBuf::from("dynamic_target.rrd"), "paper".to_string());
+    while let Some(a) = args.next() {
+        if a == "--controller" {
+            name = args.next().ok_or("--controller needs a name")?;
+        } else {
+            out = PathBuf::from(a);
+        }
+    }
+    if !controllers::names().any(|n| n == name) {
+        return Err(format!(
+            "unknown controller `{name}` (one of: {})",
+            controllers::names().collect::<Vec<_>>().join(", ")
+        )
+        .into());
+    }
+    let (outcome, steps) = record_with(&out, &name)?;
+    println!("Fig 14: target moving on a line (5, 3) ↔ (15, 3), robot from (10, 18); controller `{name}`");
     println!(
         "  {} the target in {:.1} s of simulated time ({steps} physics steps)",
         if outcome.reached { "caught" } else { "did NOT catch" },
