@@ -201,3 +201,65 @@ proptest! {
         prop_assert!((a.left - b.right).abs() < 1e-12 && (a.right - b.left).abs() < 1e-12, "{a:?} vs mirrored {b:?}");
     }
 }
+
+/// One input value: in the working range mostly, else one of the values that break arithmetic
+/// (NaN, ±∞, ±0, subnormals, ±1e300, the extremes of f64).
+fn odd_value(rng: &mut rand_chacha::ChaCha8Rng, lo: f64, hi: f64) -> f64 {
+    use rand::Rng;
+    match rng.random_range(0..12) {
+        0 => f64::NAN,
+        1 => f64::INFINITY,
+        2 => f64::NEG_INFINITY,
+        3 => f64::MIN_POSITIVE * rng.random::<f64>(), // subnormal
+        4 => -f64::MIN_POSITIVE * rng.random::<f64>(),
+        5 => {
+            if rng.random() {
+                0.0
+            } else {
+                -0.0
+            }
+        }
+        6 => {
+            if rng.random() {
+                1e300
+            } else {
+                -1e300
+            }
+        }
+        7 => {
+            if rng.random() {
+                f64::MAX
+            } else {
+                f64::MIN
+            }
+        }
+        _ => rng.random_range(lo..hi),
+    }
+}
+
+#[test]
+fn a_million_odd_inputs_give_finite_outputs_within_the_output_centres() {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+    let controllers: Vec<(Controller, (f64, f64))> = [Params::paper_tuned(), Params::paper_initial()]
+        .into_iter()
+        .flat_map(|p| [RuleBase::paper_all(), RuleBase::paper38()].map(|r| (p.clone(), r)))
+        .map(|(p, r)| {
+            let bounds = p.output_bounds();
+            (Controller::new(p, r), bounds)
+        })
+        .collect();
+    for k in 0..1_000_000 {
+        let inputs = Inputs {
+            d_left: odd_value(&mut rng, -1.0, 4.0),
+            d_front: odd_value(&mut rng, -1.0, 4.0),
+            d_right: odd_value(&mut rng, -1.0, 4.0),
+            target_bearing: odd_value(&mut rng, -10.0, 10.0),
+            speed: odd_value(&mut rng, -0.3, 0.3),
+        };
+        let (c, (lo, hi)) = &controllers[k % controllers.len()];
+        for v in c.infer(&inputs).to_paper() {
+            assert!(v.is_finite() && (lo - 1e-12..=hi + 1e-12).contains(&v), "{inputs:?} gave {v}");
+        }
+    }
+}
