@@ -206,7 +206,7 @@ proptest! {
 /// (NaN, ±∞, ±0, subnormals, ±1e300, the extremes of f64).
 fn odd_value(rng: &mut rand_chacha::ChaCha8Rng, lo: f64, hi: f64) -> f64 {
     use rand::Rng;
-    match rng.random_range(0..12) {
+    match rng.random_range(0..24) {
         0 => f64::NAN,
         1 => f64::INFINITY,
         2 => f64::NEG_INFINITY,
