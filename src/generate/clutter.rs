@@ -59,9 +59,7 @@ impl ClutterParams {
         if !(self.cell.is_finite() && (0.02..=2.0).contains(&self.cell)) {
             return bad("cell", "must be between 0.02 and 2 m");
         }
-        if !(self.reach_radius.is_finite() && self.reach_radius > 0.0) {
-            return bad("reach_radius", "must be a finite number greater than 0");
-        }
+        super::check_reach_radius(self.reach_radius)?;
         self.fill.check("fill")?;
         if !(0.0..=1.0).contains(&self.fill.0) || !(0.0..=1.0).contains(&self.fill.1) {
             return bad("fill", "must lie between 0 and 1");

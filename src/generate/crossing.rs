@@ -59,10 +59,7 @@ impl CrossingParams {
         }
         self.movers.check("movers")?;
         self.clutter.check("clutter")?;
-        if !(self.reach_radius.is_finite() && self.reach_radius > 0.0) {
-            return bad("reach_radius", "must be a finite number greater than 0");
-        }
-        Ok(())
+        super::check_reach_radius(self.reach_radius)
     }
 
     pub(super) fn draw(&self, rng: &mut ChaCha8Rng) -> Result<World, GenerateError> {

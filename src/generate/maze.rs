@@ -52,10 +52,7 @@ impl MazeParams {
                 format!("a corridor (cell − wall) must be at least twice the robot's diameter, {min} m"),
             );
         }
-        if !(self.reach_radius.is_finite() && self.reach_radius > 0.0) {
-            return bad("reach_radius", "must be a finite number greater than 0".into());
-        }
-        Ok(())
+        super::check_reach_radius(self.reach_radius)
     }
 
     pub(super) fn draw(&self, rng: &mut ChaCha8Rng) -> Result<World, GenerateError> {

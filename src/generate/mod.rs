@@ -240,6 +240,18 @@ pub(crate) fn world(start: Point, heading_deg: f64, target: Point, reach_radius:
     }
 }
 
+/// The check every kind makes of its `reach_radius`.
+pub(crate) fn check_reach_radius(r: f64) -> Result<(), GenerateError> {
+    if r.is_finite() && r > 0.0 {
+        Ok(())
+    } else {
+        Err(GenerateError::BadParameter {
+            what: "reach_radius",
+            why: "must be a finite number greater than 0".into(),
+        })
+    }
+}
+
 /// A square arena of side `l` walled in, with the start `margin` m from its left wall and the
 /// target as far from its right one, each at a random height within `band` (shares of `l`), the
 /// robot facing the target: the frame of the traps and crossing worlds. Returns the world, the

@@ -81,10 +81,7 @@ impl TrapParams {
         if !(0.0..=1.0).contains(&self.random_orientation) || !self.opening_spread_deg.is_finite() {
             return bad("random_orientation", "must lie between 0 and 1 (and the spread be finite)");
         }
-        if !(self.reach_radius.is_finite() && self.reach_radius > 0.0) {
-            return bad("reach_radius", "must be a finite number greater than 0");
-        }
-        Ok(())
+        super::check_reach_radius(self.reach_radius)
     }
 
     pub(super) fn draw(&self, rng: &mut ChaCha8Rng) -> Result<World, GenerateError> {
