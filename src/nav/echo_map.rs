@@ -126,23 +126,7 @@ impl EchoMap {
 
     /// Whether an obstacle of the map lies within `r` m of `p`.
     pub fn near_obstacle(&self, p: Point, r: f64) -> bool {
-        let c = self.config.cell;
-        let reach = (r / c).ceil() as i64;
-        let (Some(k), n) = (self.index(p), self.n as i64) else { return false };
-        let (ci, cj) = ((k % self.n) as i64, (k / self.n) as i64);
-        for dj in -reach..=reach {
-            for di in -reach..=reach {
-                let (i, j) = (ci + di, cj + dj);
-                if i < 0 || j < 0 || i >= n || j >= n {
-                    continue;
-                }
-                let k = (j * n + i) as usize;
-                if self.current(k) > self.config.occupied_above && self.centre(k).distance(p) <= r {
-                    return true;
-                }
-            }
-        }
-        false
+        self.obstacles_near(p, r).next().is_some()
     }
 
     /// The centres of the obstacle cells within `r` m of `p`.
