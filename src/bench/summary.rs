@@ -154,11 +154,11 @@ impl fmt::Display for Summary {
             "path ratio",
             "BARN score",
         ];
-        let rows: Vec<[String; 11]> = self
+        let rows: Vec<Vec<String>> = self
             .rows
             .iter()
             .map(|r| {
-                [
+                vec![
                     r.label.clone(),
                     r.suite.clone(),
                     r.episodes.to_string(),
@@ -173,29 +173,7 @@ impl fmt::Display for Summary {
                 ]
             })
             .collect();
-        let mut widths = header.map(|h| h.chars().count());
-        for row in &rows {
-            for (w, cell) in widths.iter_mut().zip(row) {
-                *w = (*w).max(cell.chars().count());
-            }
-        }
-        let line = |f: &mut fmt::Formatter<'_>, cells: &[String]| -> fmt::Result {
-            for (i, (cell, w)) in cells.iter().zip(widths).enumerate() {
-                let pad = w - cell.chars().count();
-                // Names left, numbers right.
-                if i < 2 {
-                    write!(f, "{cell}{}", " ".repeat(pad))?;
-                } else {
-                    write!(f, "{}{cell}", " ".repeat(pad))?;
-                }
-                write!(f, "{}", if i + 1 < cells.len() { "  " } else { "\n" })?;
-            }
-            Ok(())
-        };
-        line(f, &header.map(String::from))?;
-        for row in &rows {
-            line(f, row)?;
-        }
+        write_table(f, &header.map(String::from), &rows)?;
         // Why the failed episodes failed, in counts.
         let mut header = vec!["navigator".to_string(), "suite".to_string(), "failed".to_string()];
         header.extend(Failure::ALL.map(|c| c.name().to_string()));
@@ -208,26 +186,33 @@ impl fmt::Display for Summary {
                 cells
             })
             .collect();
-        let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
-        for row in &rows {
-            for (w, cell) in widths.iter_mut().zip(row) {
-                *w = (*w).max(cell.chars().count());
-            }
-        }
         writeln!(f)?;
-        for cells in std::iter::once(&header).chain(&rows) {
-            for (i, (cell, w)) in cells.iter().zip(&widths).enumerate() {
-                let pad = " ".repeat(w - cell.chars().count());
-                if i < 2 {
-                    write!(f, "{cell}{pad}")?
-                } else {
-                    write!(f, "{pad}{cell}")?
-                }
-                write!(f, "{}", if i + 1 < cells.len() { "  " } else { "\n" })?;
-            }
-        }
+        write_table(f, &header, &rows)?;
         Ok(())
     }
+}
+
+/// Writes `header` and `rows` as aligned columns: the first two (names) left, the rest (numbers)
+/// right, two spaces apart.
+fn write_table(f: &mut fmt::Formatter<'_>, header: &[String], rows: &[Vec<String>]) -> fmt::Result {
+    let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+    for row in rows {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    for cells in std::iter::once(header).chain(rows.iter().map(Vec::as_slice)) {
+        for (i, (cell, w)) in cells.iter().zip(&widths).enumerate() {
+            let pad = " ".repeat(w - cell.chars().count());
+            if i < 2 {
+                write!(f, "{cell}{pad}")?;
+            } else {
+                write!(f, "{pad}{cell}")?;
+            }
+            write!(f, "{}", if i + 1 < cells.len() { "  " } else { "\n" })?;
+        }
+    }
+    Ok(())
 }
 
 /// Why saved records cannot be merged into one summary.
