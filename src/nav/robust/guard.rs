@@ -98,6 +98,35 @@ pub fn map_clearance(map: &EchoMap, pose: OdomPose, sonar: &[f64; COUNT], margin
     clear
 }
 
+/// How far the strip ahead is clear, m: by the current sweep (within `near`) and by the map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clearance {
+    /// The current sweep's echoes, each anywhere on its arc, up to `near`.
+    pub sweep: f64,
+    /// The map's obstacles the current sweep does not show free, up to [`LOOK_AHEAD`].
+    pub map: f64,
+}
+
+impl Clearance {
+    /// Both clearances for this period, with the guard's margin and near range.
+    pub fn of(sonar: &[f64; COUNT], map: &EchoMap, pose: OdomPose, c: &GuardConfig) -> Self {
+        Clearance {
+            sweep: corridor_clearance(sonar, c.margin, c.near),
+            map: map_clearance(map, pose, sonar, c.margin),
+        }
+    }
+
+    /// What the guard goes by: the sweep where it sees something nearer than `near`, else the map.
+    pub fn ahead(&self, near: f64) -> f64 {
+        if self.sweep < near { self.sweep } else { self.map }
+    }
+
+    /// The nearer of the two.
+    pub fn nearest(&self) -> f64 {
+        self.sweep.min(self.map)
+    }
+}
+
 /// The command with its forward speed capped by the clearance ahead (the map's, and within
 /// `near` the sweep's own) and its backing up limited.
 pub fn guard(
@@ -107,9 +136,13 @@ pub fn guard(
     pose: OdomPose,
     c: &GuardConfig,
 ) -> WheelCommand {
+    cap(command, Clearance::of(sonar, map, pose, c).ahead(c.near), c)
+}
+
+/// The command with its forward speed capped for a strip clear for `clear` m: full speed from
+/// `slow`, nothing below `stop`; backing up limited to `max_reverse`. Turning is kept.
+pub fn cap(command: WheelCommand, clear: f64, c: &GuardConfig) -> WheelCommand {
     let (mean, half_diff) = (0.5 * (command.left + command.right), 0.5 * (command.right - command.left));
-    let sweep = corridor_clearance(sonar, c.margin, c.near);
-    let clear = if sweep < c.near { sweep } else { map_clearance(map, pose, sonar, c.margin) };
     let cap = MAX_WHEEL_SPEED * ((clear - c.stop) / (c.slow - c.stop)).clamp(0.0, 1.0);
     let mean = mean.min(cap).max(-c.max_reverse);
     WheelCommand { left: mean - half_diff, right: mean + half_diff }

@@ -191,17 +191,21 @@ impl Plugin for RobustNavigator {
             (None, Some(m)) => m.update(s.groups, s.target).bearing,
             (None, None) => s.target.bearing,
         };
-        let escape = match &mut self.stall {
-            Some(stall) => {
-                let ahead = guard::map_clearance(&self.map, pose, &s.sonar, 0.03)
-                    .min(guard::corridor_clearance(&s.sonar, 0.03, 0.1));
-                let (escape, mark) = stall.update(pose, bearing, ahead, now);
+        // The strip ahead, once for the stall and the guard (with the guard's margins, its
+        // defaults when it is off); measured again only if the stall marks the map.
+        let strip = self.config.guard.unwrap_or_default();
+        let mut clearance = (self.stall.is_some() || self.config.guard.is_some())
+            .then(|| guard::Clearance::of(&s.sonar, &self.map, pose, &strip));
+        let escape = match (&mut self.stall, clearance) {
+            (Some(stall), Some(ahead)) => {
+                let (escape, mark) = stall.update(pose, bearing, ahead.nearest(), now);
                 if let Some(spot) = mark {
                     self.map.mark_obstacle(spot, 0.12);
+                    clearance = Some(guard::Clearance::of(&s.sonar, &self.map, pose, &strip));
                 }
                 escape
             }
-            None => Escape::None,
+            _ => Escape::None,
         };
         let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
@@ -221,8 +225,8 @@ impl Plugin for RobustNavigator {
             }
             (Escape::Forward(v), ..) => WheelCommand { left: v, right: v },
         };
-        if let Some(g) = &self.config.guard {
-            command = guard::guard(command, &s.sonar, &self.map, pose, g);
+        if let (Some(g), Some(clear)) = (&self.config.guard, clearance) {
+            command = guard::cap(command, clear.ahead(g.near), g);
         }
         let turn_rate = (s.odometry.right - s.odometry.left) / WHEEL_BASE;
         let yielding = self
