@@ -9,7 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{EchoMemory, MAX_TURN_RATE, Odometer, wheels};
+use super::{EchoMemory, MAX_TURN_RATE, Odometer};
+use crate::robot::WheelCommand;
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
 use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
@@ -94,7 +95,7 @@ impl Plugin for Apf {
         let error = wrap_angle(f.angle() - pose.heading);
         let v = MAX_WHEEL_SPEED * error.cos().max(0.0) * (f.norm() / self.config.attract_cap).min(1.0);
         let omega = (self.config.turn_gain * error).clamp(-MAX_TURN_RATE, MAX_TURN_RATE);
-        *ctx.command = wheels(v, omega);
+        *ctx.command = WheelCommand::from_motion(v, omega);
     }
 }
 

@@ -13,8 +13,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{MAX_TURN_RATE, Odometer, wheels};
+use super::{MAX_TURN_RATE, Odometer};
 use crate::robot::MAX_WHEEL_SPEED;
+use crate::robot::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
 use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
@@ -189,7 +190,7 @@ impl Plugin for Bug2 {
         let s = *ctx.sim.sensors();
         let (pose, target) = self.odometer.update(&s, ctx.sim.control_dt());
         let (v, w) = self.decide(pose.position, pose.heading, target, &s.sonar);
-        *ctx.command = wheels(v, w);
+        *ctx.command = WheelCommand::from_motion(v, w);
         if self.unreachable() {
             // It has given up: the episode ends here.
             *ctx.stop = true;

@@ -12,7 +12,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{EchoMemory, MAX_TURN_RATE, Odometer, wheels};
+use super::{EchoMemory, MAX_TURN_RATE, Odometer};
+use crate::robot::WheelCommand;
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS, WHEEL_BASE};
 use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
@@ -158,7 +159,7 @@ impl Plugin for Dwa {
                 (0.0, side * MAX_TURN_RATE * 0.5)
             }
         };
-        *ctx.command = wheels(v, w);
+        *ctx.command = WheelCommand::from_motion(v, w);
     }
 }
 

@@ -13,19 +13,13 @@ pub mod vfh;
 use std::collections::VecDeque;
 
 use crate::nav::dead_reckoning::{DeadReckoning, OdomPose};
-use crate::robot::io::{Odometry, Sensors, WheelCommand};
+use crate::robot::io::{Odometry, Sensors};
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
 use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
 use crate::world::Point;
 
 /// The largest turn rate of the drive (one wheel forwards, one backwards at full speed), rad/s.
 pub const MAX_TURN_RATE: f64 = 2.0 * MAX_WHEEL_SPEED / WHEEL_BASE;
-
-/// Wheel speeds for a forward speed `v` (m/s) and a turn rate `omega` (rad/s), curvature kept
-/// within the wheels' bound ([`WheelCommand::from_motion`]).
-pub fn wheels(v: f64, omega: f64) -> WheelCommand {
-    WheelCommand::from_motion(v, omega)
-}
 
 /// The pose by dead reckoning, updated every control period from the odometer (at the mean of
 /// the period's two readings), and where the target is in that frame.
@@ -88,18 +82,6 @@ impl EchoMemory {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn wheels_keep_the_curvature_within_the_bound() {
-        let c = wheels(0.1, 0.0);
-        assert_eq!((c.left, c.right), (0.1, 0.1));
-        let c = wheels(0.15, 1.0);
-        assert!(c.right <= MAX_WHEEL_SPEED + 1e-12 && c.left > 0.0);
-        let (v, w) = (0.5 * (c.left + c.right), (c.right - c.left) / WHEEL_BASE);
-        assert!((w / v - 1.0 / 0.15).abs() < 1e-9, "same curvature");
-        let c = wheels(0.0, 10.0);
-        assert!((c.right - MAX_WHEEL_SPEED).abs() < 1e-12 && (c.left + MAX_WHEEL_SPEED).abs() < 1e-12);
-    }
 
     #[test]
     fn echoes_are_on_the_axis_at_the_reading() {

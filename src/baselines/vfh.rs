@@ -16,8 +16,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{MAX_TURN_RATE, Odometer, wheels};
+use super::{MAX_TURN_RATE, Odometer};
 use crate::nav::dead_reckoning::OdomPose;
+use crate::robot::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
 use crate::sim::{ControlContext, Driver, Plugin};
@@ -283,7 +284,7 @@ impl Plugin for Vfh {
                 (0.0, MAX_TURN_RATE * 0.5)
             }
         };
-        *ctx.command = wheels(v, w);
+        *ctx.command = WheelCommand::from_motion(v, w);
     }
 }
 

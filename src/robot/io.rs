@@ -83,3 +83,21 @@ pub struct Sensors {
     /// The odometer.
     pub odometry: Odometry,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
+
+    #[test]
+    fn wheels_keep_the_curvature_within_the_bound() {
+        let c = WheelCommand::from_motion(0.1, 0.0);
+        assert_eq!((c.left, c.right), (0.1, 0.1));
+        let c = WheelCommand::from_motion(0.15, 1.0);
+        assert!(c.right <= MAX_WHEEL_SPEED + 1e-12 && c.left > 0.0);
+        let (v, w) = (0.5 * (c.left + c.right), (c.right - c.left) / WHEEL_BASE);
+        assert!((w / v - 1.0 / 0.15).abs() < 1e-9, "same curvature");
+        let c = WheelCommand::from_motion(0.0, 10.0);
+        assert!((c.right - MAX_WHEEL_SPEED).abs() < 1e-12 && (c.left + MAX_WHEEL_SPEED).abs() < 1e-12);
+    }
+}
