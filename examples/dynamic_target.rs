@@ -30,7 +30,7 @@ pub fn record(out: &Path) -> Result<(Outcome, u64), Box<dyn std::error::Error>> 
 pub fn record_with(out: &Path, name: &str) -> Result<(Outcome, u64), Box<dyn std::error::Error>> {
     let world = World::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/target_line.ron")))?;
     // `paper`: paper_tuned parameters (eq 20), all 48 rules, state memory on, relative wheel-speed model.
-    let mut driver = controllers::build(&Choice::named(name))?;
+    let mut driver = controllers::build(&Choice::named(name)).map_err(|e| e.to_string())?;
     let mut logger = RerunLogger::new(rerun_log::save_to(out, "dynamic_target")?);
     let mut sim = Simulation::new(&world, SimConfig::default())?;
     let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin, &mut logger]);
@@ -48,13 +48,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             out = PathBuf::from(a);
         }
-    }
-    if !controllers::names().any(|n| n == name) {
-        return Err(format!(
-            "unknown controller `{name}` (one of: {})",
-            controllers::names().collect::<Vec<_>>().join(", ")
-        )
-        .into());
     }
     let (outcome, steps) = record_with(&out, &name)?;
     println!("Fig 14: target moving on a line (5, 3) ↔ (15, 3), robot from (10, 18); controller `{name}`");
