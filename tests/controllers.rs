@@ -50,32 +50,44 @@ const EMPTY: &str = r#"World(
     reach_radius: 0.2,
 )"#;
 
-/// A 3 m wall across the straight line from the start to the target, 0.4 m of it on one side of
-/// the line, in a 10 m box.
-const SINGLE_WALL: &str = r#"World(
-    name: "single_wall",
+/// A world in a 10 m walled box with the robot at (1, 5) facing +x: `obstacle` (RON) inside it.
+fn in_box(name: &str, target: (f64, f64), obstacle: &str, time_limit: f64) -> World {
+    world_from(&format!(
+        r#"World(
+    name: "{name}",
     robot: (position: (1.0, 5.0), heading_deg: 0.0),
-    target: Fixed((8.0, 5.0)),
+    target: Fixed(({:?}, {:?})),
     obstacles: [
-        Polyline(points: [(4.5, 4.6), (4.5, 7.6)], thickness: 0.2),
+        {obstacle},
         Polyline(points: [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0), (0.0, 0.0)], thickness: 0.2),
     ],
-    time_limit: 600.0,
+    time_limit: {time_limit:?},
     reach_radius: 0.2,
-)"#;
+)"#,
+        target.0, target.1
+    ))
+}
 
-/// The target inside a closed box.
-const WALLED_IN: &str = r#"World(
-    name: "walled_in",
-    robot: (position: (1.0, 5.0), heading_deg: 0.0),
-    target: Fixed((7.0, 5.0)),
-    obstacles: [
-        Polyline(points: [(6.0, 4.0), (8.0, 4.0), (8.0, 6.0), (6.0, 6.0), (6.0, 4.0)], thickness: 0.2),
-        Polyline(points: [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0), (0.0, 0.0)], thickness: 0.2),
-    ],
-    time_limit: 900.0,
-    reach_radius: 0.2,
-)"#;
+/// A 3 m wall at x = 4.5 from `y0` to `y0 + 3` across the straight line from the start to the
+/// target (8, 5).
+fn single_wall(y0: f64) -> World {
+    in_box(
+        "single_wall",
+        (8.0, 5.0),
+        &format!("Polyline(points: [(4.5, {y0:?}), (4.5, {:?})], thickness: 0.2)", y0 + 3.0),
+        600.0,
+    )
+}
+
+/// The target inside a closed 2 m box.
+fn walled_in() -> World {
+    in_box(
+        "walled_in",
+        (7.0, 5.0),
+        "Polyline(points: [(6.0, 4.0), (8.0, 4.0), (8.0, 6.0), (6.0, 6.0), (6.0, 4.0)], thickness: 0.2)",
+        900.0,
+    )
+}
 
 const BASELINES: [&str; 4] = ["bug2", "vfh", "dwa", "apf"];
 
@@ -89,7 +101,8 @@ fn every_baseline_reaches_the_target_in_an_empty_world() {
 
 #[test]
 fn every_baseline_gets_round_a_single_wall_without_contact() {
-    let w = world_from(SINGLE_WALL);
+    // 0.4 m of the wall below the line.
+    let w = single_wall(4.6);
     for name in BASELINES {
         assert_reached_safely(name, &w);
     }
@@ -109,7 +122,7 @@ fn bug2_solves_a_maze_of_the_maze_suite() {
 
 #[test]
 fn bug2_says_a_walled_in_target_is_unreachable_and_stops() {
-    let w = world_from(WALLED_IN);
+    let w = walled_in();
     let mut bug2 = Bug2::new(Bug2Config::default());
     let mut sim = Simulation::new(&w, SimConfig::default()).unwrap();
     let o = sim.run(&mut [&mut bug2 as &mut dyn Plugin]);
@@ -129,7 +142,7 @@ fn bug2_says_a_walled_in_target_is_unreachable_and_stops() {
 fn apf_is_trapped_by_a_wall_across_the_middle_of_its_way() {
     // The same 3 m wall with the line through its middle: attraction and repulsion balance in
     // front of it (no echo within the influence distance pushes sideways), and APF stays there.
-    let w = world_from(&SINGLE_WALL.replace("(4.5, 4.6), (4.5, 7.6)", "(4.5, 3.5), (4.5, 6.5)"));
+    let w = single_wall(3.5);
     let (o, path, _) = drive("apf", &w);
     assert!(!o.reached && o.dead_cycle, "{}", o.summary());
     assert_eq!(o.collisions, 0, "{:?}", o.contacts);
@@ -151,7 +164,7 @@ fn apf_is_trapped_in_the_u_trap() {
 
 #[test]
 fn every_controller_is_deterministic() {
-    let w = world_from(SINGLE_WALL);
+    let w = single_wall(4.6);
     for name in ["robust", "bug2", "vfh", "dwa", "apf"] {
         let (_, a, _) = drive(name, &w);
         let (_, b, _) = drive(name, &w);
