@@ -57,6 +57,7 @@ fn dense_world() -> World {
         reach_radius: 0.2,
         expert_path: vec![],
         reference_path: vec![],
+        noise: None,
     }
 }
 

@@ -31,8 +31,7 @@ const GRID_ORIGIN: Point = Point::new(-4.575, 5.075);
 
 /// Reads one BARN world file, and its optimal path if `path_file` is given.
 pub fn import(world_file: &Path, path_file: Option<&Path>) -> Result<World, FileError> {
-    let text = std::fs::read_to_string(world_file)
-        .map_err(|e| FileError::new(world_file, 0, 0, format!("cannot read file: {e}")))?;
+    let text = crate::ron_file::read_text(world_file)?;
     let mut world = from_sdf(&text, world_file)?;
     if let Some(p) = path_file {
         let bytes =
@@ -154,6 +153,7 @@ pub fn from_sdf(text: &str, path: &Path) -> Result<World, FileError> {
         reach_radius: SUCCESS_RADIUS,
         expert_path: Vec::new(),
         reference_path: Vec::new(),
+        noise: None,
     })
 }
 

@@ -9,8 +9,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Deserializer, Serialize};
 
 /// Where in a file something is wrong, and what.
+/// Printed `FILE:LINE:COLUMN: message`, or `FILE: message` when there is no line.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{}:{line}:{column}: {message}", path.display())]
 pub struct FileError {
     /// The file (or a placeholder such as `<stdin>`).
     pub path: PathBuf,
@@ -22,6 +22,17 @@ pub struct FileError {
     pub message: String,
 }
 
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let path = self.path.display();
+        match (self.line, self.column) {
+            (0, _) => write!(f, "{path}: {}", self.message),
+            (line, 0) => write!(f, "{path}:{line}: {}", self.message),
+            (line, column) => write!(f, "{path}:{line}:{column}: {}", self.message),
+        }
+    }
+}
+
 impl FileError {
     /// An error at `line`, `column` of `path`.
     pub fn new(path: impl Into<PathBuf>, line: usize, column: usize, message: impl Into<String>) -> Self {
@@ -31,10 +42,14 @@ impl FileError {
 
 /// Parses RON text. `path` only labels errors (use a placeholder such as `<stdin>` for text that
 /// did not come from a file).
+/// Optional values may be written without `Some(…)` (`noise: (…)`).
 pub fn from_str<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T, FileError> {
-    ron::Options::default().from_str(text).map_err(|e: ron::error::SpannedError| {
-        FileError::new(path, e.span.start.line, e.span.start.col, e.code.to_string())
-    })
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(text)
+        .map_err(|e: ron::error::SpannedError| {
+            FileError::new(path, e.span.start.line, e.span.start.col, e.code.to_string())
+        })
 }
 
 /// Reads a text file; a file that is not UTF-8 is named with the offset of its first bad byte.

@@ -86,8 +86,7 @@ impl Suite {
         let worlds = if path.is_dir() {
             dir_worlds(path)?
         } else {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| FileError::new(path, 0, 0, format!("cannot read file: {e}")))?;
+            let text = crate::ron_file::read_text(path)?;
             if leading_identifier(&text) == "Suite" {
                 let manifest: Manifest = ron_file::from_str(&text, path)?;
                 let base = path.parent().unwrap_or(Path::new("."));

@@ -170,7 +170,8 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
         if !world.movers.is_empty() && record.optimal_length_m.is_some() {
             record.optimal_note = Some("optimal path among the static obstacles (movers ignored)".into());
         }
-        let mut sim = Simulation::new(world, config.sim.clone()).map_err(|e| e.to_string())?;
+        let settings = SimConfig { seed: ep.seed, ..config.sim.clone() };
+        let mut sim = Simulation::new(world, settings).map_err(|e| e.to_string())?;
         let mut owned = plugins(ep.seed)?;
         let mut list: Vec<&mut dyn Plugin> = owned.iter_mut().map(|p| &mut **p as &mut dyn Plugin).collect();
         Ok(sim.run(&mut list))

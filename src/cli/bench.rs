@@ -94,7 +94,7 @@ fn bench(args: RunArgs) -> CliResult {
     if episodes.is_empty() {
         return Err(format!("shard {} of {episodes_total} episodes has none to run", args.shard).into());
     }
-    let mut sim = args.nav.sim_config();
+    let mut sim = args.nav.sim_config()?;
     sim.stop_at_contact = true;
     let config = BenchConfig {
         sim,

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use neurofuzzy_nav::controllers::{self, Choice, Driver};
 use neurofuzzy_nav::nav::{MemoryConfig, NavigatorConfig, WheelSpeedModel};
+use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
@@ -46,6 +47,14 @@ pub struct NavArgs {
     /// Override the world's time limit, s.
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Sensor noise: `off` (exact sensors, even where the world has a `noise:` section),
+    /// `typical` (the documented ultrasonic profile) or a noise RON file. Default: the world's
+    /// `noise:` section, exact sensors if it has none.
+    #[arg(long, value_name = "off|typical|FILE.ron")]
+    pub noise: Option<String>,
+    /// Multiply the noise levels by K (2: twice the typical profile).
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
+    pub noise_scale: f64,
 }
 
 impl NavArgs {
@@ -96,6 +105,11 @@ impl NavArgs {
         if let Some(f) = &self.controller_config {
             label += &format!(" [{}]", stem(&f.to_string_lossy()));
         }
+        match (self.noise.as_deref(), self.noise_scale) {
+            (None | Some("off"), _) => {}
+            (Some(n), 1.0) => label += &format!(", noise {}", stem(n)),
+            (Some(n), k) => label += &format!(", noise {} x{k}", stem(n)),
+        }
         label
     }
 
@@ -114,11 +128,21 @@ impl NavArgs {
             "min_wheel_speed": self.min_wheel_speed,
             "control_period": self.control_period,
             "time_limit": self.time_limit,
+            "noise": self.noise,
+            "noise_scale": self.noise_scale,
         })
     }
 
-    pub fn sim_config(&self) -> SimConfig {
-        SimConfig { control_period: self.control_period, time_limit: self.time_limit, ..SimConfig::default() }
+    /// The simulation's settings (the seed left at its default).
+    pub fn sim_config(&self) -> Result<SimConfig, Box<dyn std::error::Error>> {
+        let noise = self.noise.as_deref().map(NoiseModel::named).transpose()?;
+        Ok(SimConfig {
+            control_period: self.control_period,
+            time_limit: self.time_limit,
+            noise,
+            noise_scale: self.noise_scale,
+            ..SimConfig::default()
+        })
     }
 }
 
@@ -127,6 +151,9 @@ impl NavArgs {
 pub struct EpisodeArgs {
     /// The world file.
     pub world: PathBuf,
+    /// Seed of the sensors' random errors (with `--noise` or a world's `noise:` section).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
     #[command(flatten)]
     pub nav: NavArgs,
 }
@@ -143,7 +170,8 @@ impl EpisodeArgs {
     pub fn run(&self, extra: &mut [&mut dyn Plugin]) -> Result<Episode, Box<dyn std::error::Error>> {
         let world = World::load(&self.world)?;
         let mut driver = controllers::build(&self.nav.choice()?)?;
-        let mut sim = Simulation::new(&world, self.nav.sim_config())?;
+        let config = SimConfig { seed: self.seed, ..self.nav.sim_config()? };
+        let mut sim = Simulation::new(&world, config)?;
         let mut plugins: Vec<&mut dyn Plugin> = vec![driver.as_mut()];
         plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
         let outcome = sim.run(&mut plugins);

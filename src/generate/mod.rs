@@ -237,6 +237,7 @@ pub(crate) fn world(start: Point, heading_deg: f64, target: Point, reach_radius:
         reach_radius,
         expert_path: Vec::new(),
         reference_path: Vec::new(),
+        noise: None,
     }
 }
 

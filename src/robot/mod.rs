@@ -2,6 +2,7 @@
 //! and its inputs and outputs ([`io`]), which the navigation algorithms use without the simulator.
 
 pub mod io;
+pub mod noise;
 
 pub use io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 

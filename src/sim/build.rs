@@ -8,6 +8,7 @@ use super::drive::Drive;
 use super::metrics::MetricsRecorder;
 use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET};
 use crate::robot::io::{Sensors, WheelCommand};
+use crate::robot::noise::NoiseError;
 use crate::robot::{ROBOT_RADIUS, RobotSpec};
 use crate::telemetry::Telemetry;
 use crate::world::geometry::{self, GeometryError, vector};
@@ -110,6 +111,14 @@ impl Simulation {
         let target_body = add_target(&mut physics, world);
         let (chassis, robot_collider, drive) = add_robot(&mut physics, world, &config.robot);
 
+        let scale = config.noise_scale;
+        if !(scale.is_finite() && scale >= 0.0) {
+            let message = format!("the scale of the levels must be finite and ≥ 0, found {scale}");
+            return Err(SimError::Noise(NoiseError { field: "scale".into(), fault: None, message }));
+        }
+        let noise = config.noise.clone().or_else(|| world.noise.clone()).unwrap_or_default().scaled(scale);
+        noise.validate()?;
+        let noise = super::noise::SensorNoise::new(noise, config.seed);
         let start = world.robot.position;
         let mut sim = Simulation {
             world: world.clone(),
@@ -128,6 +137,7 @@ impl Simulation {
             command: WheelCommand::default(),
             telemetry: Telemetry::default(),
             sensors: Sensors::default(),
+            noise,
             metrics: MetricsRecorder::new(start, 0.0, 0.0),
             finished: None,
             stop_requested: false,
@@ -135,7 +145,7 @@ impl Simulation {
         };
         let d = sim.target_position().distance(start);
         sim.metrics = MetricsRecorder::new(start, d, sim.clearance());
-        sim.sensors = sim.sense();
+        sim.sensors = sim.read_sensors();
         Ok(sim)
     }
 }

@@ -18,6 +18,7 @@ mod build;
 mod contacts;
 mod drive;
 mod metrics;
+mod noise;
 mod plugin;
 mod recorder;
 mod sensing;
@@ -33,6 +34,7 @@ pub use recorder::{Recorder, Snapshot};
 // The robot's inputs and outputs, which plugins read and write.
 pub use crate::robot::io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 
+use crate::robot::noise::NoiseModel;
 use crate::robot::{RobotSpec, WHEEL_BASE};
 use crate::world::geometry::GeometryError;
 use crate::world::{Point, World};
@@ -68,6 +70,14 @@ pub struct SimConfig {
     pub dead_cycle_window: f64,
     /// Overrides the world's time limit, s.
     pub time_limit: Option<f64>,
+    /// How the sensors err; `None` takes the world's `noise:` section (exact sensing when it has
+    /// none), `Some(NoiseModel::default())` is exact sensing whatever the world says.
+    pub noise: Option<NoiseModel>,
+    /// The noise model's levels times this (see [`NoiseModel::scaled`]). Default 1.
+    pub noise_scale: f64,
+    /// Seed of the sensors' random errors. The same world, settings and seed give the same
+    /// trajectory, bit for bit. Default 0.
+    pub seed: u64,
 }
 
 impl Default for SimConfig {
@@ -80,6 +90,9 @@ impl Default for SimConfig {
             stop_at_contact: false,
             dead_cycle_window: 120.0,
             time_limit: None,
+            noise: None,
+            noise_scale: 1.0,
+            seed: 0,
         }
     }
 }
@@ -93,6 +106,9 @@ pub enum SimError {
     #[error("obstacle geometry: {0}")]
     /// An obstacle has no usable geometry.
     Geometry(#[from] GeometryError),
+    /// The sensor noise model has an unusable value.
+    #[error(transparent)]
+    Noise(#[from] crate::robot::noise::NoiseError),
     /// The physics step or the control period is unusable.
     #[error(
         "physics step must be finite and > 0 and the control period at least one step, got dt {dt} s, period {period} s"
@@ -136,6 +152,7 @@ pub struct Simulation {
     command: WheelCommand,
     telemetry: Telemetry,
     sensors: Sensors,
+    noise: noise::SensorNoise,
     metrics: MetricsRecorder,
     finished: Option<Outcome>,
     stop_requested: bool,
@@ -168,7 +185,8 @@ impl Simulation {
     pub fn control_dt(&self) -> f64 {
         self.steps_per_control as f64 * self.config.physics_dt
     }
-    /// The sensor readings of the latest control period.
+    /// The sensor readings of the latest control period, as the robot's sensors reported them
+    /// (with their noise, if any).
     pub fn sensors(&self) -> &Sensors {
         &self.sensors
     }

@@ -33,12 +33,24 @@ impl Simulation {
         }
     }
 
-    /// A fresh reading of every sensor.
+    /// What ideal sensors would read now: exact distances, odometry and target sensor.
     pub fn sense(&self) -> Sensors {
+        self.sense_with(None)
+    }
+
+    /// What the robot's sensors report now: the readings with the episode's noise model, drawn
+    /// from its seeded generator (the exact readings when there is none).
+    pub(super) fn read_sensors(&mut self) -> Sensors {
+        let exact = self.sense_with(self.noise.specular_cos());
+        self.noise.corrupt(exact, self.time)
+    }
+
+    /// Exact readings; with `specular_cos`, flat surfaces met at a larger incidence are not heard.
+    fn sense_with(&self, specular_cos: Option<f32>) -> Sensors {
         let body = &self.physics.bodies[self.chassis];
         let rays = sonar::sonar_rays(body.translation(), body.rotation().angle());
         let sonar = rays.map(|ray| {
-            let mut reading = sonar::Reading::default();
+            let mut reading = sonar::Reading::new(specular_cos);
             self.for_each_visible(sonar::sector_aabb(&ray), |c| reading.add(&ray, c));
             reading.distance()
         });

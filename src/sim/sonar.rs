@@ -63,15 +63,22 @@ pub fn sector_aabb(s: &SonarRay) -> Aabb {
 #[derive(Clone, Copy, Debug)]
 pub struct Reading {
     best: Real,
+    /// With a specular model: the cosine of the largest incidence a flat surface still echoes at.
+    specular_cos: Option<Real>,
 }
 
 impl Default for Reading {
     fn default() -> Self {
-        Reading { best: MAX_RANGE as Real }
+        Reading::new(None)
     }
 }
 
 impl Reading {
+    /// No echo yet; with `specular_cos`, flat surfaces met beyond that incidence are not heard.
+    pub fn new(specular_cos: Option<Real>) -> Self {
+        Reading { best: MAX_RANGE as Real, specular_cos }
+    }
+
     /// Takes one (convex) candidate collider into account.
     pub fn add(&mut self, s: &SonarRay, co: &Collider) {
         if self.best <= 0.0 {
@@ -90,11 +97,27 @@ impl Reading {
             return; // nothing of this shape is nearer than its nearest point
         }
         if d.dot(dir(s.angle)) >= half.cos() * len {
+            // The nearest point faces the sensor (normal incidence): it always echoes.
             self.best = len;
-        } else {
-            for edge in [s.angle - half, s.angle + half] {
-                if let Some(toi) = shape.cast_ray(pose, &Ray::new(s.origin, dir(edge)), self.best, true) {
-                    self.best = self.best.min(toi);
+            return;
+        }
+        // Only a flat surface reflects the pulse away; a cylinder always has a part facing the
+        // sensor, and the nearest in-cone point is where its incidence is least.
+        let specular = self.specular_cos.filter(|_| shape.as_ball().is_none());
+        for edge in [s.angle - half, s.angle + half] {
+            let ray = Ray::new(s.origin, dir(edge));
+            match specular {
+                None => {
+                    if let Some(toi) = shape.cast_ray(pose, &ray, self.best, true) {
+                        self.best = self.best.min(toi);
+                    }
+                }
+                Some(min_cos) => {
+                    if let Some(hit) = shape.cast_ray_and_get_normal(pose, &ray, self.best, true)
+                        && hit.normal.dot(ray.dir).abs() >= min_cos
+                    {
+                        self.best = self.best.min(hit.time_of_impact);
+                    }
                 }
             }
         }

@@ -41,7 +41,7 @@ impl Simulation {
 
     /// Fresh sensor readings, then each plugin in turn with the command so far.
     fn control_period(&mut self, plugins: &mut [&mut dyn Plugin]) {
-        self.sensors = self.sense();
+        self.sensors = self.read_sensors();
         let mut command = self.command;
         let mut telemetry = std::mem::take(&mut self.telemetry);
         telemetry.clear();

@@ -24,7 +24,7 @@
 
 mod checked;
 pub(crate) mod geometry;
-mod locate;
+pub(crate) mod locate;
 mod motion;
 mod point;
 mod validate;
@@ -142,6 +142,10 @@ pub struct World {
     /// (BARN's `path_N.npy`): reported beside our planner's, never used to drive.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub reference_path: Vec<Point>,
+    /// How the robot's sensors err in this world (none: exact sensing). A `--noise` option or
+    /// [`crate::sim::SimConfig::noise`] overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<crate::robot::noise::NoiseModel>,
 }
 
 fn default_time_limit() -> f64 {

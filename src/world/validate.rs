@@ -26,6 +26,8 @@ pub enum Place {
     ExpertPath,
     /// The reference path.
     ReferencePath,
+    /// The sensor noise section.
+    Noise,
 }
 
 impl std::fmt::Display for Place {
@@ -39,6 +41,7 @@ impl std::fmt::Display for Place {
             Place::ReachRadius => write!(f, "reach_radius"),
             Place::ExpertPath => write!(f, "expert_path"),
             Place::ReferencePath => write!(f, "reference_path"),
+            Place::Noise => write!(f, "noise"),
         }
     }
 }
@@ -126,6 +129,7 @@ impl WorldError {
                 Place::ReachRadius => locate::locate(text, "reach_radius", None),
                 Place::ExpertPath => locate::locate(text, "expert_path", None),
                 Place::ReferencePath => locate::locate(text, "reference_path", None),
+                Place::Noise => locate::locate(text, "noise", None),
             },
             WorldError::BadObstacle { index, .. } => locate::locate(text, "obstacles", Some(*index)),
             WorldError::BadMover { index, .. } => locate::locate(text, "movers", Some(*index)),
@@ -197,7 +201,15 @@ fn check_values(world: &World) -> Result<(), WorldError> {
     Positive::check(world.time_limit).map_err(bad(Place::TimeLimit, "time_limit"))?;
     Positive::check(world.reach_radius).map_err(bad(Place::ReachRadius, "reach_radius"))?;
     points(Place::ExpertPath, "expert_path", &world.expert_path, 0)?;
-    points(Place::ReferencePath, "reference_path", &world.reference_path, 0)
+    points(Place::ReferencePath, "reference_path", &world.reference_path, 0)?;
+    match &world.noise {
+        Some(noise) => noise.validate().map_err(|e| WorldError::BadValue {
+            place: Place::Noise,
+            field: "noise",
+            message: e.to_string(),
+        }),
+        None => Ok(()),
+    }
 }
 
 pub(super) fn validate(world: &World) -> Result<(), WorldError> {
