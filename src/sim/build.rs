@@ -78,7 +78,7 @@ fn add_robot(
     let chassis = physics.insert_body(
         RigidBodyBuilder::dynamic()
             .translation(vector(world.robot.position))
-            .rotation(world.robot.heading_deg.to_radians() as Real)
+            .rotation(crate::world::physics_angle(world.robot.heading_deg.to_radians()) as Real)
             .can_sleep(false)
             .ccd_enabled(true),
     );

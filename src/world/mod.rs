@@ -33,8 +33,8 @@ use serde::{Deserialize, Serialize};
 
 pub use geometry::GeometryError;
 pub use motion::{Motion, Repeat};
-pub(crate) use point::wrap_angle;
 pub use point::{Point, polyline_length};
+pub(crate) use point::{physics_angle, wrap_angle};
 pub use validate::{Place, WorldError};
 
 use crate::ron_file::RonFile;

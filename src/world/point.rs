@@ -124,6 +124,12 @@ pub fn polyline_length(points: &[Point]) -> f64 {
 }
 
 /// An angle wrapped into (−π, π].
+/// An angle for single-precision physics: unchanged within one turn either way, wrapped beyond
+/// (a huge heading would round to infinity in f32 and rotate by NaN).
+pub(crate) fn physics_angle(a: f64) -> f64 {
+    if a.abs() <= std::f64::consts::TAU { a } else { wrap_angle(a) }
+}
+
 pub(crate) fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let w = (a + PI).rem_euclid(TAU) - PI;

@@ -26,8 +26,6 @@ pub enum Place {
     ExpertPath,
     /// The reference path.
     ReferencePath,
-    /// The sensor noise section.
-    Noise,
 }
 
 impl std::fmt::Display for Place {
@@ -41,7 +39,6 @@ impl std::fmt::Display for Place {
             Place::ReachRadius => write!(f, "reach_radius"),
             Place::ExpertPath => write!(f, "expert_path"),
             Place::ReferencePath => write!(f, "reference_path"),
-            Place::Noise => write!(f, "noise"),
         }
     }
 }
@@ -111,6 +108,9 @@ pub enum WorldError {
         /// The point, m.
         at: super::Point,
     },
+    /// The sensor noise section has an unusable value.
+    #[error(transparent)]
+    BadNoise(crate::robot::noise::NoiseError),
     #[error("the expert path needs at least 2 points, found {0}")]
     /// An expert path of one point.
     ShortExpertPath(usize),
@@ -129,7 +129,6 @@ impl WorldError {
                 Place::ReachRadius => locate::locate(text, "reach_radius", None),
                 Place::ExpertPath => locate::locate(text, "expert_path", None),
                 Place::ReferencePath => locate::locate(text, "reference_path", None),
-                Place::Noise => locate::locate(text, "noise", None),
             },
             WorldError::BadObstacle { index, .. } => locate::locate(text, "obstacles", Some(*index)),
             WorldError::BadMover { index, .. } => locate::locate(text, "movers", Some(*index)),
@@ -138,11 +137,32 @@ impl WorldError {
             }
             WorldError::TargetInsideObstacle { .. } => locate::locate(text, "target", None),
             WorldError::ShortExpertPath(_) => locate::locate(text, "expert_path", None),
+            WorldError::BadNoise(_) => locate::locate(text, "noise", None),
         }
     }
 }
 
-/// The checks the parser makes on each field, for a world that may not have been parsed.
+/// How far from the origin a world may reach, m. Rapier computes in single precision (f32): a
+/// kilometre out it still resolves 0.06 mm, but about 10 km out a slow robot's step rounds away and
+/// it cannot move at all.
+pub const MAX_COORDINATE: f64 = 1000.0;
+/// Fastest mover or target, m/s: 1 m per physics step at 100 Hz, beyond which contacts with it
+/// are not resolved.
+pub const MAX_SPEED: f64 = 100.0;
+/// Longest episode a world may ask for, s (about 11.6 days of simulated time).
+pub const MAX_TIME_LIMIT: f64 = 1e6;
+
+/// `v` within `limit` (inclusive), or what is wrong.
+fn within(v: f64, limit: f64, what: &str) -> Result<f64, String> {
+    if v.abs() <= limit {
+        Ok(v)
+    } else {
+        Err(format!("{v:?} is beyond the simulator's limit of {limit} {what}"))
+    }
+}
+
+/// The checks the parser makes on each field, for a world that may not have been parsed, and
+/// the simulator's limits.
 fn check_values(world: &World) -> Result<(), WorldError> {
     let bad = |place: Place, field: &'static str| {
         move |message: String| WorldError::BadValue { place, field, message }
@@ -153,38 +173,45 @@ fn check_values(world: &World) -> Result<(), WorldError> {
         }
         for p in pts {
             Finite::check(p.x).and(Finite::check(p.y)).map_err(bad(place, field))?;
+            let far = "m from the origin (single-precision physics: move the world towards (0, 0))";
+            within(p.x, MAX_COORDINATE, far)
+                .and(within(p.y, MAX_COORDINATE, far))
+                .map_err(bad(place, field))?;
         }
         Ok(())
     };
+    let size = |v: f64| Positive::check(v).and_then(|v| within(v, 2.0 * MAX_COORDINATE, "m"));
+    let speed = |v: f64| within(v, MAX_SPEED, "m/s");
     let shape = |place: Place, o: &Obstacle| -> Result<(), WorldError> {
         match o {
             Obstacle::Circle { center, radius } => {
                 points(place, "center", &[*center], 1)?;
-                Positive::check(*radius).map(drop).map_err(bad(place, "radius"))
+                size(*radius).map(drop).map_err(bad(place, "radius"))
             }
-            Obstacle::Rect { center, size, angle_deg } => {
+            Obstacle::Rect { center, size: (w, h), angle_deg } => {
                 points(place, "center", &[*center], 1)?;
-                Positive::check(size.0).and(Positive::check(size.1)).map_err(bad(place, "size"))?;
+                size(*w).and(size(*h)).map_err(bad(place, "size"))?;
                 Finite::check(*angle_deg).map(drop).map_err(bad(place, "angle_deg"))
             }
             Obstacle::Polygon { points: p } => points(place, "points", p, 3),
             Obstacle::Polyline { points: p, thickness } => {
                 points(place, "points", p, 2)?;
-                Positive::check(*thickness).map(drop).map_err(bad(place, "thickness"))
+                size(*thickness).map(drop).map_err(bad(place, "thickness"))
             }
         }
     };
     let motion = |place: Place, m: &Motion| -> Result<(), WorldError> {
         match m {
             Motion::Fixed(p) => points(place, "position", &[*p], 1),
-            Motion::Path { points: p, speed, .. } => {
+            Motion::Path { points: p, speed: v, .. } => {
                 points(place, "points", p, 2)?;
-                Positive::check(*speed).map(drop).map_err(bad(place, "speed"))
+                Positive::check(*v).and_then(speed).map(drop).map_err(bad(place, "speed"))
             }
-            Motion::Circle { center, radius, speed, start_deg } => {
+            Motion::Circle { center, radius, speed: v, start_deg } => {
                 points(place, "center", &[*center], 1)?;
-                Positive::check(*radius).map_err(bad(place, "radius"))?;
-                Finite::check(*speed).and(Finite::check(*start_deg)).map(drop).map_err(bad(place, "speed"))
+                size(*radius).map_err(bad(place, "radius"))?;
+                Finite::check(*v).and_then(speed).map_err(bad(place, "speed"))?;
+                Finite::check(*start_deg).map(drop).map_err(bad(place, "start_deg"))
             }
         }
     };
@@ -198,18 +225,13 @@ fn check_values(world: &World) -> Result<(), WorldError> {
         shape(Place::Mover(i), &m.shape)?;
         motion(Place::Mover(i), &m.motion)?;
     }
-    Positive::check(world.time_limit).map_err(bad(Place::TimeLimit, "time_limit"))?;
+    Positive::check(world.time_limit)
+        .and_then(|t| within(t, MAX_TIME_LIMIT, "s"))
+        .map_err(bad(Place::TimeLimit, "time_limit"))?;
     Positive::check(world.reach_radius).map_err(bad(Place::ReachRadius, "reach_radius"))?;
     points(Place::ExpertPath, "expert_path", &world.expert_path, 0)?;
     points(Place::ReferencePath, "reference_path", &world.reference_path, 0)?;
-    match &world.noise {
-        Some(noise) => noise.validate().map_err(|e| WorldError::BadValue {
-            place: Place::Noise,
-            field: "noise",
-            message: e.to_string(),
-        }),
-        None => Ok(()),
-    }
+    world.noise.as_ref().map_or(Ok(()), |n| n.validate().map_err(WorldError::BadNoise))
 }
 
 pub(super) fn validate(world: &World) -> Result<(), WorldError> {
