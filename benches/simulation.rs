@@ -53,7 +53,7 @@ fn dense_world() -> World {
         target: Motion::Fixed(Point::new(19.0, 10.0)),
         obstacles,
         movers: vec![],
-        time_limit: 1e9,
+        time_limit: 1e6,
         reach_radius: 0.2,
         expert_path: vec![],
         reference_path: vec![],

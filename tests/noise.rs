@@ -200,3 +200,60 @@ fn the_command_line_takes_the_same_options() {
     let (ok, _, err) = support::nfnav(&["run", w, "--noise", "missing.ron"], "");
     assert!(!ok && err.contains("missing.ron: cannot read file"), "{err}");
 }
+
+#[test]
+fn the_shipped_noise_files_load() {
+    let typical = NoiseModel::load(&support::repo("benches/noise/typical.ron")).unwrap();
+    assert_eq!(typical, NoiseModel::typical(), "benches/noise/typical.ron should be --noise typical");
+    let failing = NoiseModel::load(&support::repo("benches/noise/failing_sonars.ron")).unwrap();
+    assert_eq!(failing.faults.len(), 2);
+    assert_eq!(NoiseModel { faults: vec![], ..failing }, NoiseModel::typical());
+}
+
+#[test]
+fn the_paper_navigator_still_leaves_the_u_trap_with_typical_noise() {
+    // A small honest sample of the Monte Carlo in the README: three seeds of the Fig 12 world.
+    let world = support::world("u_trap");
+    for seed in 0..3 {
+        let mut driver = controllers::build(&Choice::named("paper")).unwrap();
+        let mut sim = Simulation::new(&world, with_noise(NoiseModel::typical(), seed)).unwrap();
+        let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin]);
+        let end = sim.robot().position;
+        assert!(outcome.reached && outcome.collisions == 0, "seed {seed}: {outcome:?}");
+        assert!(end.distance(neurofuzzy_nav::world::Point::new(17.0, 10.0)) <= 0.2 + 1e-9, "{end:?}");
+    }
+}
+
+#[test]
+fn bench_draws_a_seed_per_episode() {
+    let suite = support::repo("worlds/u_trap.ron");
+    let out = tempfile::tempdir().unwrap();
+    let lines = out.path().join("mc.jsonl");
+    let (ok, stdout, err) = support::nfnav(
+        &[
+            "bench",
+            suite.to_str().unwrap(),
+            "--seeds",
+            "3",
+            "--noise",
+            "typical",
+            "--time-limit",
+            "100",
+            "--out",
+            lines.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    assert!(stdout.contains("noise typical"), "{stdout}");
+    let records: Vec<serde_json::Value> =
+        std::fs::read_to_string(&lines).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(records.len(), 3);
+    let seeds: std::collections::BTreeSet<u64> =
+        records.iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+    assert_eq!(seeds.len(), 3, "one seed per replicate");
+    let paths: std::collections::BTreeSet<String> =
+        records.iter().map(|r| r["path_length_m"].to_string()).collect();
+    assert_eq!(paths.len(), 3, "each seed its own noisy run: {paths:?}");
+    assert_eq!(records[0]["settings"]["noise"], "typical");
+}

@@ -55,5 +55,20 @@ pub fn run(args: Args) -> CliResult {
     if !w.expert_path.is_empty() {
         println!("  expert path of {}", plural(w.expert_path.len(), "point"));
     }
+    if let Some(n) = &w.noise {
+        let (s, o) = (&n.sonar, &n.odometry);
+        println!(
+            "  sensor noise: sonar σ {} m + {} × range, {} missed echoes, {} short readings, specular beyond {}; odometer slip ±{}, σ {} m/s + {} × speed; {}",
+            s.sigma_m,
+            s.range_fraction,
+            s.missed_echo_probability,
+            s.short_reading_probability,
+            s.specular_incidence_deg.map_or("never".into(), |a| format!("{a}°")),
+            o.slip,
+            o.sigma_m_s,
+            o.speed_fraction,
+            plural(n.faults.len(), "sonar fault")
+        );
+    }
     Ok(())
 }
