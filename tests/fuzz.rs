@@ -414,3 +414,20 @@ fn absurd_speeds_and_time_limits_are_refused_huge_angles_are_wrapped() {
     );
     assert!(o.reached, "{o:?}");
 }
+
+#[test]
+fn files_that_are_not_utf8_name_the_first_bad_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let bytes = b"// a comment\nSuite(name: \"caf\xe9\", worlds: [])\n";
+    for name in ["world.ron", "suite.ron", "params.ron"] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let e = match name {
+            "world.ron" => World::load(&path).err().map(|e| e.to_string()),
+            "suite.ron" => neurofuzzy_nav::suite::Suite::load(&path).err().map(|e| e.to_string()),
+            _ => Params::load(&path).err().map(|e| e.to_string()),
+        }
+        .expect("not UTF-8: refused");
+        assert!(e.contains(&format!("{name}:2:17: not UTF-8 text: invalid byte at offset 29")), "{e}");
+    }
+}

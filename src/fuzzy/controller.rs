@@ -3,7 +3,7 @@
 
 use super::params::Params;
 use super::rules::RuleBase;
-use super::terms::{INPUT_TERMS, term_index};
+use super::terms::{INPUT_TERM_TABLE, INPUT_TERMS, term_index};
 use super::units::{Accelerations, Inputs, sanitize_paper};
 
 /// Every antecedent is one of 8 obstacle patterns (d_l, d_f, d_r) × 6 target/speed patterns
@@ -136,30 +136,79 @@ impl Controller {
         self.infer_inner(u, |k, q| strengths[k] = q)
     }
 
-    /// Many inferences at once (SI). `out` must be as long as `inputs`.
+    /// Many inferences at once (SI), each bit-identical to [`Controller::infer`]. `out` must be
+    /// as long as `inputs`.
+    ///
+    /// Inputs go in blocks of [`LANES`]: every rule is fired for the whole block, each input in
+    /// its own lane summing over the rules in the same order as one inference does. The lanes
+    /// are independent, so their sums run side by side (vector instructions) instead of waiting
+    /// on one chain of 48 additions.
     pub fn infer_batch(&self, inputs: &[Inputs], out: &mut [Accelerations]) {
         assert_eq!(inputs.len(), out.len(), "one output slot per input");
-        for (i, o) in inputs.iter().zip(out.iter_mut()) {
+        let mut blocks = inputs.chunks_exact(LANES);
+        let mut slots = out.chunks_exact_mut(LANES);
+        for (block, slot) in (&mut blocks).zip(&mut slots) {
+            self.infer_block(block, slot);
+        }
+        for (i, o) in blocks.remainder().iter().zip(slots.into_remainder()) {
             *o = self.infer(i);
+        }
+    }
+
+    /// One block of [`LANES`] inputs: the same operations as [`Controller::infer`], term by term
+    /// and rule by rule over the block's lanes.
+    fn infer_block(&self, inputs: &[Inputs], out: &mut [Accelerations]) {
+        let mut u = [[0.0f64; LANES]; 5];
+        for (lane, input) in inputs.iter().enumerate() {
+            for (column, v) in u.iter_mut().zip(sanitize_paper(input.to_paper())) {
+                column[lane] = v;
+            }
+        }
+        let (m, sigma) = (self.params.m(), self.params.sigma());
+        // Plain loops over fixed-size lanes: what the compiler turns into vector instructions.
+        let mut p = [[0.0f64; LANES]; INPUT_TERMS];
+        for (j, row) in p.iter_mut().enumerate() {
+            let t = &INPUT_TERM_TABLE[j];
+            let x = &u[t.input];
+            for lane in 0..LANES {
+                row[lane] = t.shape.eval(x[lane], m[j], sigma[j]);
+            }
+        }
+        let mut obstacle = [[0.0f64; LANES]; 8];
+        for (bits, row) in obstacle.iter_mut().enumerate() {
+            let l = &p[term_index(0, (bits >> 2) & 1)];
+            let f = &p[term_index(1, (bits >> 1) & 1)];
+            let r = &p[term_index(2, bits & 1)];
+            for lane in 0..LANES {
+                row[lane] = min(min(l[lane], f[lane]), r[lane]);
+            }
+        }
+        // Eight rows (two unused) so that a pattern index masked to 0..8 needs no bounds check.
+        let mut motion = [[0.0f64; LANES]; 8];
+        for (idx, row) in motion.iter_mut().take(6).enumerate() {
+            let (d, v) = (&p[term_index(3, idx / 2)], &p[term_index(4, idx % 2)]);
+            for lane in 0..LANES {
+                row[lane] = min(d[lane], v[lane]);
+            }
+        }
+        let (mut sum_q, mut sum_l, mut sum_r) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
+        for c in &self.compiled {
+            let (o, m) = (&obstacle[c.obstacle_pattern as usize & 7], &motion[c.motion_pattern as usize & 7]);
+            for lane in 0..LANES {
+                let q = min(o[lane], m[lane]);
+                sum_q[lane] += q;
+                sum_l[lane] += q * c.v[0];
+                sum_r[lane] += q * c.v[1];
+            }
+        }
+        for (lane, o) in out.iter_mut().enumerate() {
+            *o = Accelerations::from_paper(self.average(sum_q[lane], sum_l[lane], sum_r[lane]));
         }
     }
 
     #[inline(always)]
     fn infer_inner(&self, u: [f64; 5], mut record: impl FnMut(usize, f64)) -> [f64; 2] {
-        let p = self.fuzzify(u);
-        // Obstacle patterns: bit 2 = d_l NEAR, bit 1 = d_f NEAR, bit 0 = d_r NEAR.
-        let mut obstacle = [0.0f64; 8];
-        for (bits, o) in obstacle.iter_mut().enumerate() {
-            let l = p[term_index(0, (bits >> 2) & 1)];
-            let f = p[term_index(1, (bits >> 1) & 1)];
-            let r = p[term_index(2, bits & 1)];
-            *o = min(min(l, f), r);
-        }
-        // Motion patterns: θ_d term × 2 + r_s term.
-        let mut motion = [0.0f64; 6];
-        for (idx, mo) in motion.iter_mut().enumerate() {
-            *mo = min(p[term_index(3, idx / 2)], p[term_index(4, idx % 2)]);
-        }
+        let (obstacle, motion) = patterns(&self.fuzzify(u));
         let (mut sum_q, mut sum_l, mut sum_r) = (0.0, 0.0, 0.0);
         for (k, c) in self.compiled.iter().enumerate() {
             let q = min(obstacle[c.obstacle_pattern as usize], motion[c.motion_pattern as usize]);
@@ -168,6 +217,12 @@ impl Controller {
             sum_l += q * c.v[0];
             sum_r += q * c.v[1];
         }
+        self.average(sum_q, sum_l, sum_r)
+    }
+
+    /// Eq 6's weighted average from the sums of q_k, q_k·v_k1 and q_k·v_k2.
+    #[inline(always)]
+    fn average(&self, sum_q: f64, sum_l: f64, sum_r: f64) -> [f64; 2] {
         let (lo, hi) = self.bounds;
         if sum_q > 0.0 {
             // Clamp against rounding: a weighted average lies within its values' range.
@@ -179,4 +234,21 @@ impl Controller {
             [zero, zero]
         }
     }
+}
+
+/// Inputs per block of [`Controller::infer_batch`].
+pub const LANES: usize = 4;
+
+/// The 8 obstacle pattern minima (bit 2 = d_l NEAR, bit 1 = d_f NEAR, bit 0 = d_r NEAR) and the
+/// 6 motion pattern minima (θ_d term × 2 + r_s term) of one input's memberships.
+#[inline(always)]
+fn patterns(p: &[f64; INPUT_TERMS]) -> ([f64; 8], [f64; 6]) {
+    let obstacle = std::array::from_fn(|bits| {
+        let l = p[term_index(0, (bits >> 2) & 1)];
+        let f = p[term_index(1, (bits >> 1) & 1)];
+        let r = p[term_index(2, bits & 1)];
+        min(min(l, f), r)
+    });
+    let motion = std::array::from_fn(|idx| min(p[term_index(3, idx / 2)], p[term_index(4, idx % 2)]));
+    (obstacle, motion)
 }
