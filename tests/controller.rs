@@ -141,14 +141,18 @@ fn no_rule_fired_gives_zero() {
 
 #[test]
 fn batch_equals_single() {
-    let c = Controller::default();
-    let inputs: Vec<Inputs> = (0..100)
+    // 103 inputs: whole blocks and a remainder; odd values among them; both rule sets.
+    let odd = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 5e-324, 1e300];
+    let inputs: Vec<Inputs> = (0..103)
         .map(|i| si(i as f64 * 3.0, 255.0 - i as f64, 50.0, i as f64 - 50.0, i as f64 / 10.0))
+        .chain((0..36).map(|k| si(odd[k % 6], 40.0, odd[(k / 6) % 6], odd[(k + 1) % 6], odd[(k + 2) % 6])))
         .collect();
-    let mut out = vec![Accelerations::default(); inputs.len()];
-    c.infer_batch(&inputs, &mut out);
-    for (i, o) in inputs.iter().zip(&out) {
-        assert_eq!(c.infer(i), *o);
+    for c in [Controller::default(), Controller::new(Params::paper_initial(), RuleBase::paper38())] {
+        let mut out = vec![Accelerations::default(); inputs.len()];
+        c.infer_batch(&inputs, &mut out);
+        for (i, o) in inputs.iter().zip(&out) {
+            assert_eq!(c.infer(i), *o, "bit-identical to one inference: {i:?}");
+        }
     }
 }
 
