@@ -159,8 +159,10 @@ fn odometer_slip_makes_dead_reckoning_drift() {
     assert!(exact < 0.02, "exact odometry: {exact} m after {:?}", truth);
     let noisy: Vec<f64> = (0..5).map(|seed| drift(NoiseModel::typical(), seed).0).collect();
     let mean = noisy.iter().sum::<f64>() / noisy.len() as f64;
-    // 4 m driven with wheel biases up to ±3 %: decimetres of drift, mostly from the heading.
-    assert!(mean > 0.05 && mean < 1.5, "drift {noisy:?}");
+    // 4 m driven with up to 3 % slip (distance over-read, up to 12 cm) and wheels mismatched by
+    // up to ±0.5 % (a bent line): centimetres to decimetres of drift.
+    assert!(mean > 0.02 && mean < 0.5, "drift {noisy:?}");
+    assert!(noisy.iter().all(|&d| d > exact), "every noisy seed drifts more than exact odometry: {noisy:?}");
 }
 
 #[test]

@@ -58,13 +58,14 @@ pub fn run(args: Args) -> CliResult {
     if let Some(n) = &w.noise {
         let (s, o) = (&n.sonar, &n.odometry);
         println!(
-            "  sensor noise: sonar σ {} m + {} × range, {} missed echoes, {} short readings, specular beyond {}; odometer slip ±{}, σ {} m/s + {} × speed; {}",
+            "  sensor noise: sonar σ {} m + {} × range, {} missed echoes, {} short readings, specular beyond {}; odometer slip up to {}, wheels mismatched ±{}, σ {} m/s + {} × speed; {}",
             s.sigma_m,
             s.range_fraction,
             s.missed_echo_probability,
             s.short_reading_probability,
             s.specular_incidence_deg.map_or("never".into(), |a| format!("{a}°")),
             o.slip,
+            o.wheel_mismatch,
             o.sigma_m_s,
             o.speed_fraction,
             plural(n.faults.len(), "sonar fault")

@@ -65,16 +65,21 @@ pub struct SonarNoise {
 
 /// Errors of the odometer's wheel speeds.
 ///
-/// Each wheel's reading is its true ground speed times `1 + k`, `k` drawn once per episode and
-/// wheel uniformly in ±`slip` (slip and an uncalibrated wheel radius: a bias, so dead reckoning
-/// drifts), plus Gaussian noise of standard deviation `sigma_m_s + speed_fraction · |speed|`
-/// drawn every control period.
+/// Each wheel's reading is its true ground speed times `1 + s + k`: `s`, the same for both
+/// wheels, drawn once per episode uniformly in [0, `slip`] (the wheels turn more than the floor
+/// moves: the distance is over-read), and `k`, each wheel's own, uniformly in ±`wheel_mismatch`
+/// (unequal wheel diameters, the systematic error that bends a dead-reckoned straight line);
+/// plus Gaussian noise of standard deviation `sigma_m_s + speed_fraction · |speed|` drawn every
+/// control period.
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OdometryNoise {
-    /// Largest wheel-speed bias, as a fraction of the speed (0.03 = 3 %).
+    /// Largest slip, as a fraction of the speed (0.03 = 3 %), below 1.
     #[serde(deserialize_with = "non_negative")]
     pub slip: f64,
+    /// Largest scale error of one wheel against the other, as a fraction (0.005 = 0.5 %).
+    #[serde(deserialize_with = "non_negative")]
+    pub wheel_mismatch: f64,
     /// Constant part of the per-reading noise's standard deviation, m/s.
     #[serde(deserialize_with = "non_negative")]
     pub sigma_m_s: f64,
@@ -122,8 +127,9 @@ pub struct NoiseError {
 impl NoiseModel {
     /// A documented ultrasonic profile: σ = 2 cm + 1 % of the range (Polaroid-class accuracy,
     /// Stage's two-term model), 5 % missed echoes (the beam model's max-range weight), no echo
-    /// from flat surfaces met beyond 40° (side-lobe echoes were seen out to about 42°), 3 % wheel
-    /// slip and 2 % + 2 mm/s odometer noise. No short readings and no faults.
+    /// from flat surfaces met beyond 40° (side-lobe echoes were seen out to about 42°); up to 3 %
+    /// wheel slip, wheels mismatched by up to ±0.5 % (an uncalibrated robot's few degrees of
+    /// heading error per metre) and 2 % + 2 mm/s odometer noise. No short readings, no faults.
     pub fn typical() -> Self {
         NoiseModel {
             sonar: SonarNoise {
@@ -134,12 +140,18 @@ impl NoiseModel {
                 short_rate_per_m: 0.0,
                 specular_incidence_deg: Some(40.0),
             },
-            odometry: OdometryNoise { slip: 0.03, sigma_m_s: 0.002, speed_fraction: 0.02 },
+            odometry: OdometryNoise {
+                slip: 0.03,
+                wheel_mismatch: 0.005,
+                sigma_m_s: 0.002,
+                speed_fraction: 0.02,
+            },
             faults: Vec::new(),
         }
     }
 
-    /// Every level times `k`: standard deviations, probabilities (capped at 1) and slip. The
+    /// Every level times `k`: standard deviations, probabilities (capped at 1), slip and wheel
+    /// mismatch. The
     /// specular angle, the short readings' rate and the faults are properties of the surfaces
     /// and the hardware, not levels, and stay.
     pub fn scaled(&self, k: f64) -> Self {
@@ -156,6 +168,7 @@ impl NoiseModel {
             },
             odometry: OdometryNoise {
                 slip: o.slip * k,
+                wheel_mismatch: o.wheel_mismatch * k,
                 sigma_m_s: o.sigma_m_s * k,
                 speed_fraction: o.speed_fraction * k,
             },
@@ -191,15 +204,18 @@ impl NoiseModel {
             ("sonar.short_rate_per_m", check_non_negative(s.short_rate_per_m)),
             ("sonar.specular_incidence_deg", s.specular_incidence_deg.map_or(Ok(0.0), check_incidence)),
             ("odometry.slip", check_non_negative(o.slip)),
+            ("odometry.wheel_mismatch", check_non_negative(o.wheel_mismatch)),
             ("odometry.sigma_m_s", check_non_negative(o.sigma_m_s)),
             ("odometry.speed_fraction", check_non_negative(o.speed_fraction)),
         ];
         for (field, check) in fields {
             check.map_err(|message| NoiseError { field: field.into(), fault: None, message })?;
         }
-        if o.slip >= 1.0 {
-            let message = format!("must be below 1, found {}", o.slip);
-            return Err(NoiseError { field: "odometry.slip".into(), fault: None, message });
+        for (field, v) in [("odometry.slip", o.slip), ("odometry.wheel_mismatch", o.wheel_mismatch)] {
+            if v >= 1.0 {
+                let message = format!("must be below 1, found {v}");
+                return Err(NoiseError { field: field.into(), fault: None, message });
+            }
         }
         for (i, f) in self.faults.iter().enumerate() {
             let err = |field: &str, message: String| NoiseError {

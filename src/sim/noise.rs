@@ -17,7 +17,7 @@ use crate::robot::sonar::{COUNT, MAX_RANGE, MIN_RANGE};
 pub(super) struct SensorNoise {
     model: NoiseModel,
     rng: ChaCha8Rng,
-    /// Each wheel's odometer bias (1 + k), drawn at the start.
+    /// Each wheel's odometer scale (1 + slip + mismatch), drawn at the start.
     wheel_scale: [f64; 2],
     /// The last reading each sonar reported (what a frozen sonar repeats).
     last: [f64; COUNT],
@@ -28,9 +28,10 @@ pub(super) struct SensorNoise {
 impl SensorNoise {
     pub fn new(model: NoiseModel, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let slip = model.odometry.slip;
-        let mut bias = || if slip > 0.0 { 1.0 + rng.random_range(-slip..=slip) } else { 1.0 };
-        let wheel_scale = [bias(), bias()];
+        let o = &model.odometry;
+        let mut uniform = |lo: f64, hi: f64| if hi > lo { rng.random_range(lo..=hi) } else { lo };
+        let slip = uniform(0.0, o.slip);
+        let wheel_scale = [(); 2].map(|_| 1.0 + slip + uniform(-o.wheel_mismatch, o.wheel_mismatch));
         SensorNoise { model, rng, wheel_scale, last: [MAX_RANGE; COUNT], frozen: [None; COUNT] }
     }
 
@@ -145,7 +146,9 @@ mod tests {
     fn odometer_bias_is_fixed_per_episode_and_bounded() {
         let mut n = SensorNoise::new(NoiseModel::typical(), 3);
         let [l, r] = n.wheel_scale;
-        assert!((0.97..=1.03).contains(&l) && (0.97..=1.03).contains(&r) && l != r);
+        // Slip over-reads both wheels alike (0 to 3 %), the mismatch splits them by up to ±0.5 %.
+        assert!((0.995..=1.035).contains(&l) && (0.995..=1.035).contains(&r) && l != r);
+        assert!((l - r).abs() <= 0.01);
         let mean = (0..5000).map(|_| n.corrupt(at(1.0), 0.0).odometry.left).sum::<f64>() / 5000.0;
         assert!((mean - 0.1 * l).abs() < 2e-4, "mean {mean} vs bias {}", 0.1 * l);
     }
