@@ -247,7 +247,7 @@ impl RonFile for NoiseModel {
     }
 }
 
-fn check_non_negative(v: f64) -> Result<f64, String> {
+pub(crate) fn check_non_negative(v: f64) -> Result<f64, String> {
     if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(format!("expected a finite number ≥ 0, found {v}")) }
 }
 

@@ -8,7 +8,7 @@ use super::drive::Drive;
 use super::metrics::MetricsRecorder;
 use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET};
 use crate::robot::io::{Sensors, WheelCommand};
-use crate::robot::noise::NoiseError;
+use crate::robot::noise::{self, NoiseError};
 use crate::robot::{ROBOT_RADIUS, RobotSpec};
 use crate::telemetry::Telemetry;
 use crate::world::geometry::{self, GeometryError, vector};
@@ -111,11 +111,12 @@ impl Simulation {
         let target_body = add_target(&mut physics, world);
         let (chassis, robot_collider, drive) = add_robot(&mut physics, world, &config.robot);
 
-        let scale = config.noise_scale;
-        if !(scale.is_finite() && scale >= 0.0) {
-            let message = format!("the scale of the levels must be finite and ≥ 0, found {scale}");
-            return Err(SimError::Noise(NoiseError { field: "scale".into(), fault: None, message }));
-        }
+        // The scale is checked as the levels it multiplies are.
+        let scale = noise::check_non_negative(config.noise_scale).map_err(|message| NoiseError {
+            field: "scale".into(),
+            fault: None,
+            message,
+        })?;
         let noise = config.noise.clone().or_else(|| world.noise.clone()).unwrap_or_default().scaled(scale);
         noise.validate()?;
         let noise = super::noise::SensorNoise::new(noise, config.seed);
