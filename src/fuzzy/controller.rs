@@ -165,7 +165,6 @@ impl Controller {
             }
         }
         let (m, sigma) = (self.params.m(), self.params.sigma());
-        // Plain loops over fixed-size lanes: what the compiler turns into vector instructions.
         let mut p = [[0.0f64; LANES]; INPUT_TERMS];
         for (j, row) in p.iter_mut().enumerate() {
             let t = &INPUT_TERM_TABLE[j];
@@ -174,33 +173,7 @@ impl Controller {
                 row[lane] = t.shape.eval(x[lane], m[j], sigma[j]);
             }
         }
-        let mut obstacle = [[0.0f64; LANES]; 8];
-        for (bits, row) in obstacle.iter_mut().enumerate() {
-            let l = &p[term_index(0, (bits >> 2) & 1)];
-            let f = &p[term_index(1, (bits >> 1) & 1)];
-            let r = &p[term_index(2, bits & 1)];
-            for lane in 0..LANES {
-                row[lane] = min(min(l[lane], f[lane]), r[lane]);
-            }
-        }
-        // Eight rows (two unused) so that a pattern index masked to 0..8 needs no bounds check.
-        let mut motion = [[0.0f64; LANES]; 8];
-        for (idx, row) in motion.iter_mut().take(6).enumerate() {
-            let (d, v) = (&p[term_index(3, idx / 2)], &p[term_index(4, idx % 2)]);
-            for lane in 0..LANES {
-                row[lane] = min(d[lane], v[lane]);
-            }
-        }
-        let (mut sum_q, mut sum_l, mut sum_r) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
-        for c in &self.compiled {
-            let (o, m) = (&obstacle[c.obstacle_pattern as usize & 7], &motion[c.motion_pattern as usize & 7]);
-            for lane in 0..LANES {
-                let q = min(o[lane], m[lane]);
-                sum_q[lane] += q;
-                sum_l[lane] += q * c.v[0];
-                sum_r[lane] += q * c.v[1];
-            }
-        }
+        let (sum_q, sum_l, sum_r) = self.fire(&p, |_, _| {});
         for (lane, o) in out.iter_mut().enumerate() {
             *o = Accelerations::from_paper(self.average(sum_q[lane], sum_l[lane], sum_r[lane]));
         }
@@ -208,16 +181,54 @@ impl Controller {
 
     #[inline(always)]
     fn infer_inner(&self, u: [f64; 5], mut record: impl FnMut(usize, f64)) -> [f64; 2] {
-        let (obstacle, motion) = patterns(&self.fuzzify(u));
-        let (mut sum_q, mut sum_l, mut sum_r) = (0.0, 0.0, 0.0);
-        for (k, c) in self.compiled.iter().enumerate() {
-            let q = min(obstacle[c.obstacle_pattern as usize], motion[c.motion_pattern as usize]);
-            record(k, q);
-            sum_q += q;
-            sum_l += q * c.v[0];
-            sum_r += q * c.v[1];
+        let (sum_q, sum_l, sum_r) = self.fire(&self.fuzzify(u).map(|v| [v]), |k, q| record(k, q[0]));
+        self.average(sum_q[0], sum_l[0], sum_r[0])
+    }
+
+    /// Eqs 5–6's sums for `N` inputs side by side, one per lane (memberships `p[term][lane]`):
+    /// Σ q_k, Σ q_k·v_k1, Σ q_k·v_k2, each lane summing in rule order, so that a lane of a batch
+    /// is bit-identical to a single inference (`N` = 1). `record` sees each rule's strengths.
+    ///
+    /// Every antecedent is one of 8 obstacle patterns (d_l, d_f, d_r) × 6 target/speed patterns;
+    /// the pattern minima are taken once, and a rule's strength is the minimum of its two.
+    #[inline(always)]
+    fn fire<const N: usize>(
+        &self,
+        p: &[[f64; N]; INPUT_TERMS],
+        mut record: impl FnMut(usize, &[f64; N]),
+    ) -> ([f64; N], [f64; N], [f64; N]) {
+        // Plain loops over fixed-size lanes: what the compiler turns into vector instructions.
+        // Obstacle patterns: bit 2 = d_l NEAR, bit 1 = d_f NEAR, bit 0 = d_r NEAR.
+        let mut obstacle = [[0.0f64; N]; 8];
+        for (bits, row) in obstacle.iter_mut().enumerate() {
+            let l = &p[term_index(0, (bits >> 2) & 1)];
+            let f = &p[term_index(1, (bits >> 1) & 1)];
+            let r = &p[term_index(2, bits & 1)];
+            for lane in 0..N {
+                row[lane] = min(min(l[lane], f[lane]), r[lane]);
+            }
         }
-        self.average(sum_q, sum_l, sum_r)
+        // Motion patterns: θ_d term × 2 + r_s term. Eight rows (two unused) so that a pattern
+        // index masked to 0..8 needs no bounds check.
+        let mut motion = [[0.0f64; N]; 8];
+        for (idx, row) in motion.iter_mut().take(6).enumerate() {
+            let (d, v) = (&p[term_index(3, idx / 2)], &p[term_index(4, idx % 2)]);
+            for lane in 0..N {
+                row[lane] = min(d[lane], v[lane]);
+            }
+        }
+        let (mut sum_q, mut sum_l, mut sum_r) = ([0.0f64; N], [0.0f64; N], [0.0f64; N]);
+        for (k, c) in self.compiled.iter().enumerate() {
+            let (o, m) = (&obstacle[c.obstacle_pattern as usize & 7], &motion[c.motion_pattern as usize & 7]);
+            let q: [f64; N] = std::array::from_fn(|lane| min(o[lane], m[lane]));
+            record(k, &q);
+            for lane in 0..N {
+                sum_q[lane] += q[lane];
+                sum_l[lane] += q[lane] * c.v[0];
+                sum_r[lane] += q[lane] * c.v[1];
+            }
+        }
+        (sum_q, sum_l, sum_r)
     }
 
     /// Eq 6's weighted average from the sums of q_k, q_k·v_k1 and q_k·v_k2.
@@ -238,17 +249,3 @@ impl Controller {
 
 /// Inputs per block of [`Controller::infer_batch`].
 pub const LANES: usize = 4;
-
-/// The 8 obstacle pattern minima (bit 2 = d_l NEAR, bit 1 = d_f NEAR, bit 0 = d_r NEAR) and the
-/// 6 motion pattern minima (θ_d term × 2 + r_s term) of one input's memberships.
-#[inline(always)]
-fn patterns(p: &[f64; INPUT_TERMS]) -> ([f64; 8], [f64; 6]) {
-    let obstacle = std::array::from_fn(|bits| {
-        let l = p[term_index(0, (bits >> 2) & 1)];
-        let f = p[term_index(1, (bits >> 1) & 1)];
-        let r = p[term_index(2, bits & 1)];
-        min(min(l, f), r)
-    });
-    let motion = std::array::from_fn(|idx| min(p[term_index(3, idx / 2)], p[term_index(4, idx % 2)]));
-    (obstacle, motion)
-}
