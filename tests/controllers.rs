@@ -9,6 +9,7 @@ use neurofuzzy_nav::baselines::bug2::{Bug2, Bug2Config};
 use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::generate::{self, Kind};
 use neurofuzzy_nav::nav::RobustConfig;
+use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Point, World};
@@ -210,4 +211,50 @@ fn robust_leaves_the_u_trap_without_the_state_memory() {
     let choice = Choice { without: vec!["route".into()], ..Choice::named("robust") };
     let (o, _, _) = drive_with(choice, &w);
     assert!(!o.reached, "without the route: {}", o.summary());
+}
+
+/// Runs `world` with `choice` and the sensors' errors drawn from `noise` with `seed`.
+fn drive_noisy(
+    choice: Choice,
+    world: &World,
+    noise: &NoiseModel,
+    seed: u64,
+    time_limit: f64,
+) -> (Outcome, f64) {
+    let mut driver = controllers::build(&choice).unwrap();
+    let config =
+        SimConfig { noise: Some(noise.clone()), seed, time_limit: Some(time_limit), ..SimConfig::default() };
+    let mut sim = Simulation::new(world, config).unwrap();
+    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin]);
+    let miss = sim.robot().position.distance(sim.target_position());
+    (outcome, miss)
+}
+
+#[test]
+fn robust_bridges_missed_echoes_in_a_barn_world() {
+    // BARN world 30 with the typical sonar and odometer errors (5 % missed echoes): the robust
+    // navigator takes about 90 s with exact sensors.
+    let w = World::load(&repo("worlds/barn/world_30.ron")).unwrap();
+    let typical = NoiseModel::typical();
+    for seed in 0..4 {
+        let (o, miss) = drive_noisy(Choice::named("robust"), &w, &typical, seed, 300.0);
+        assert!(o.reached && o.collisions == 0, "seed {seed}: {}", o.summary());
+        assert!(o.time_s < 150.0, "seed {seed}: {} s", o.time_s);
+        assert!(miss <= w.reach_radius + 0.01, "seed {seed}: ends {miss} m from the target");
+    }
+    // Without the bridge, each missed echo carves its cone free in the echo map: it does not
+    // get through in 300 s.
+    let without = Choice { without: vec!["dropout".into()], ..Choice::named("robust") };
+    let (o, _) = drive_noisy(without, &w, &typical, 0, 300.0);
+    assert!(!o.reached, "without dropout: {}", o.summary());
+}
+
+#[test]
+fn the_dropout_bridge_is_inert_with_exact_sensors() {
+    let w = world("complex_static");
+    let (_, a, _) = drive("robust", &w);
+    let without = Choice { without: vec!["dropout".into()], ..Choice::named("robust") };
+    let (_, b, _) = drive_with(without, &w);
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(&b).all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits()));
 }

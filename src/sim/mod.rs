@@ -190,6 +190,11 @@ impl Simulation {
     pub fn sensors(&self) -> &Sensors {
         &self.sensors
     }
+    /// The sensors' stated error model, as a datasheet gives it (scaled by the noise scale),
+    /// not the errors drawn: exact sensors have the default (all zero) model.
+    pub fn sensor_model(&self) -> &crate::robot::noise::NoiseModel {
+        self.noise.model()
+    }
     /// The wheel command in force.
     pub fn command(&self) -> WheelCommand {
         self.command

@@ -35,6 +35,11 @@ impl SensorNoise {
         SensorNoise { model, rng, wheel_scale, last: [MAX_RANGE; COUNT], frozen: [None; COUNT] }
     }
 
+    /// The model the errors are drawn from.
+    pub fn model(&self) -> &NoiseModel {
+        &self.model
+    }
+
     /// The cosine of the largest incidence at which a flat surface still echoes, if any.
     pub fn specular_cos(&self) -> Option<f32> {
         self.model.sonar.specular_incidence_deg.map(|a| (a.to_radians() as f32).cos())

@@ -9,12 +9,15 @@
 //!   turn away from it;
 //! - [`guard`]: moving only where the sonars vouch for the way (no blind backing up, no
 //!   driving into the strip ahead);
+//! - [`dropout`]: holding a sonar's last echo over readings that missed it (real sonars'
+//!   missed echoes; inert with exact sensors);
 //! - the paper's state memory, off by default (the route takes its place).
 //!
 //! It uses only what the paper's robot has: the nine sonars, the target's distance and
 //! bearing, and the wheel odometry.
 
 pub mod approach;
+pub mod dropout;
 pub mod guard;
 pub mod pursuit;
 pub mod route;
@@ -23,6 +26,7 @@ pub mod stall;
 use serde::{Deserialize, Serialize};
 
 use self::approach::{Approach, ApproachConfig};
+use self::dropout::{Dropout, DropoutConfig};
 use self::guard::GuardConfig;
 use self::pursuit::PursuitConfig;
 use self::route::{Route, RouteConfig};
@@ -64,6 +68,8 @@ pub struct RobustConfig {
     pub memory: Option<MemoryConfig>,
     /// Moving only where the sonars vouch for the way.
     pub guard: Option<GuardConfig>,
+    /// Bridging missed echoes (inert with exact sensors).
+    pub dropout: Option<DropoutConfig>,
 }
 
 impl Default for RobustConfig {
@@ -78,13 +84,15 @@ impl Default for RobustConfig {
             approach: Some(ApproachConfig::default()),
             memory: None,
             guard: Some(GuardConfig::default()),
+            dropout: Some(DropoutConfig::default()),
         }
     }
 }
 
 impl RobustConfig {
     /// The strategies by name, as the ablation switches them off.
-    pub const STRATEGIES: [&'static str; 6] = ["route", "pursuit", "stall", "approach", "guard", "memory"];
+    pub const STRATEGIES: [&'static str; 7] =
+        ["route", "pursuit", "stall", "approach", "guard", "dropout", "memory"];
 
     /// These settings with one strategy switched off (or on, for `memory`).
     pub fn without(mut self, strategy: &str) -> Option<Self> {
@@ -94,6 +102,7 @@ impl RobustConfig {
             "stall" => self.stall = None,
             "approach" => self.approach = None,
             "guard" => self.guard = None,
+            "dropout" => self.dropout = None,
             "memory" => self.memory = self.memory.is_none().then(MemoryConfig::default),
             _ => return None,
         }
@@ -111,6 +120,8 @@ pub struct RobustNavigator {
     stall: Option<Stall>,
     approach: Option<Approach>,
     memory: Option<StateMemory>,
+    /// Built at the first period, from the sensors' stated missed-echo rate.
+    dropout: Option<Dropout>,
     strengths: Vec<f64>,
     last_odometry: Option<Odometry>,
 }
@@ -127,6 +138,7 @@ impl RobustNavigator {
             stall: config.stall.map(Stall::new),
             approach: config.approach.map(Approach::new),
             memory: config.memory.map(StateMemory::new),
+            dropout: None,
             last_odometry: None,
             config,
         }
@@ -164,13 +176,27 @@ impl RobustNavigator {
         if let Some(a) = &self.approach {
             out.push(("periods yielded", a.yields.to_string()));
         }
+        if let Some(d) = self.dropout.as_ref().filter(|d| d.periods() > 0) {
+            out.push((
+                "missed echoes bridged",
+                format!("{} (held up to {} periods)", d.bridged, d.periods()),
+            ));
+        }
         out
     }
 }
 
 impl Plugin for RobustNavigator {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = *ctx.sim.sensors();
+        let s = match (&mut self.dropout, &self.config.dropout) {
+            (Some(d), _) => d.bridge(ctx.sim.sensors()),
+            (None, Some(c)) => {
+                let p =
+                    c.missed_echo_probability.unwrap_or(ctx.sim.sensor_model().sonar.missed_echo_probability);
+                self.dropout.insert(Dropout::new(c.periods(p))).bridge(ctx.sim.sensors())
+            }
+            (None, None) => *ctx.sim.sensors(),
+        };
         let (dt, now) = (ctx.sim.control_dt(), ctx.sim.time());
         // Dead reckoning over the period just ended, at the mean of its two wheel readings.
         if let Some(prev) = self.last_odometry.replace(s.odometry) {
