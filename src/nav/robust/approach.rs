@@ -8,6 +8,12 @@
 //! and lets it pass (its speed is capped at 0; the controller may still turn). Readings taken
 //! while the robot turns faster than `max_turn_rate` are not compared (a turning cone sweeps
 //! over obstacles), nor jumps faster than `max_closing` (an obstacle entering a cone's edge).
+//!
+//! With noisy ranges the difference of two readings is noisier than the rate itself (σ = 3 cm
+//! over 0.1 s is ±0.4 m/s), so the rate is the least-squares slope of the last `window` readings
+//! instead: as many as make its standard error at 1 m at most `min_closing`, for the
+//! sonar's stated range noise (its datasheet; two readings, the plain difference, for exact
+//! sensors).
 
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +35,9 @@ pub struct ApproachConfig {
     pub periods: u32,
     /// Faster closing than this is a jump of the reading, not a mover, m/s.
     pub max_closing: f64,
+    /// Readings the closing rate is fitted over; `None`: as many as the sonar's stated range
+    /// noise needs (see the module's notes; 2 for exact sensors).
+    pub window: Option<usize>,
 }
 
 impl Default for ApproachConfig {
@@ -40,7 +49,30 @@ impl Default for ApproachConfig {
             hold: 1.0,
             periods: 3,
             max_closing: 0.35,
+            window: None,
         }
+    }
+}
+
+impl ApproachConfig {
+    /// Readings to fit the closing rate over for a range noise of σ = `sigma_m` + `fraction` ×
+    /// range, at control period `dt`: the fewest N ≥ 2 whose slope's standard error at 1 m,
+    /// σ · √(12 / (N (N² − 1))) / dt, is at most `min_closing` (at most 100; three periods in a
+    /// row must still see the approach).
+    pub fn window_for(&self, sigma_m: f64, fraction: f64, dt: f64) -> usize {
+        let sigma = sigma_m + fraction;
+        if let Some(n) = self.window {
+            return n.clamp(2, 100);
+        }
+        if !(sigma > 0.0 && dt > 0.0) {
+            return 2;
+        }
+        (2..100)
+            .find(|&n| {
+                let n = n as f64;
+                sigma * (12.0 / (n * (n * n - 1.0))).sqrt() / dt <= self.min_closing
+            })
+            .unwrap_or(100)
     }
 }
 
@@ -48,7 +80,11 @@ impl Default for ApproachConfig {
 #[derive(Clone, Debug, Default)]
 pub struct Approach {
     config: ApproachConfig,
+    /// Readings the rate is fitted over (2: the difference of the last two).
+    window: usize,
     previous: Option<[f64; COUNT]>,
+    /// The last `window` periods' readings, speeds and whether they were comparable (window > 2).
+    history: std::collections::VecDeque<([f64; COUNT], f64, bool)>,
     /// Per sonar, periods in a row its echo has closed in.
     closing_for: [u32; COUNT],
     until: f64,
@@ -57,25 +93,81 @@ pub struct Approach {
 }
 
 impl Approach {
-    /// A detector with no previous readings.
+    /// A detector with no previous readings, comparing the last two.
     pub fn new(config: ApproachConfig) -> Self {
-        Approach { config, ..Default::default() }
+        Approach::with_window(config, 2)
+    }
+
+    /// A detector fitting the closing rate over the last `window` readings (at least 2).
+    pub fn with_window(config: ApproachConfig, window: usize) -> Self {
+        Approach { config, window: window.max(2), ..Default::default() }
+    }
+
+    /// Readings the closing rate is fitted over.
+    pub fn window(&self) -> usize {
+        self.window
+    }
+
+    /// Per sonar, the closing rate fitted over the window (m/s, positive when the reading
+    /// grows) and the mean speed over it, once the window is full and every period in it was
+    /// comparable.
+    fn fitted_rates(
+        &mut self,
+        sonar: &[f64; COUNT],
+        speed: f64,
+        comparable: bool,
+        dt: f64,
+    ) -> Option<([f64; COUNT], f64)> {
+        self.history.push_back((*sonar, speed, comparable));
+        if self.history.len() > self.window {
+            self.history.pop_front();
+        }
+        if self.history.len() < self.window || !self.history.iter().all(|h| h.2) {
+            return None;
+        }
+        let n = self.window as f64;
+        let mean_t = 0.5 * (n - 1.0);
+        let sxx: f64 = (0..self.window).map(|k| (k as f64 - mean_t).powi(2)).sum();
+        let mut rates = [0.0; COUNT];
+        for (i, rate) in rates.iter_mut().enumerate() {
+            if self.history.iter().any(|h| h.0[i] >= MAX_RANGE) {
+                *rate = f64::NAN;
+                continue;
+            }
+            let mean_d = self.history.iter().map(|h| h.0[i]).sum::<f64>() / n;
+            let sxy: f64 =
+                self.history.iter().enumerate().map(|(k, h)| (k as f64 - mean_t) * (h.0[i] - mean_d)).sum();
+            *rate = sxy / sxx / dt;
+        }
+        let mean_speed = self.history.iter().map(|h| h.1).sum::<f64>() / n;
+        Some((rates, mean_speed))
     }
 
     /// Takes the period's readings and the robot's speed and turn rate; returns whether the
     /// robot should yield now.
     pub fn update(&mut self, sonar: &[f64; COUNT], speed: f64, turn_rate: f64, dt: f64, now: f64) -> bool {
-        let previous = self.previous.replace(*sonar);
         let comparable = turn_rate.abs() <= self.config.max_turn_rate && dt > 0.0;
+        // Each sonar's rate of change, m/s, where there is one, and the robot's speed over it.
+        let (rates, speed): ([Option<f64>; COUNT], f64) = if self.window > 2 {
+            match self.fitted_rates(sonar, speed, comparable, dt) {
+                Some((rates, mean_speed)) => (rates.map(|r| r.is_finite().then_some(r)), mean_speed),
+                None => ([None; COUNT], speed),
+            }
+        } else {
+            let previous = self.previous.replace(*sonar);
+            let rates = std::array::from_fn(|i| {
+                let (d, p) = (sonar[i], previous.map_or(MAX_RANGE, |p| p[i]));
+                (comparable && d < MAX_RANGE && p < MAX_RANGE).then(|| (d - p) / dt)
+            });
+            (rates, speed)
+        };
         for (i, a) in ANGLES_DEG.iter().enumerate() {
-            let (d, p) = (sonar[i], previous.map_or(MAX_RANGE, |p| p[i]));
-            let closes = comparable && d < MAX_RANGE && p < MAX_RANGE && {
-                let rate = (d - p) / dt;
+            let closes = rates[i].is_some_and(|rate| {
                 let closing = -speed * a.to_radians().cos() - rate;
                 (self.config.min_closing..=self.config.max_closing).contains(&closing)
                     && -rate > 0.0
-                    && d / -rate < self.config.horizon
-            };
+                    && sonar[i] / -rate < self.config.horizon
+            });
             self.closing_for[i] = if closes { self.closing_for[i] + 1 } else { 0 };
             if self.closing_for[i] >= self.config.periods {
                 self.until = now + self.config.hold;
@@ -90,6 +182,54 @@ impl Approach {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_window_is_as_long_as_the_stated_range_noise_needs() {
+        let c = ApproachConfig::default();
+        assert_eq!(c.window_for(0.0, 0.0, 0.1), 2, "exact sensors: the difference of two readings");
+        // σ(1 m) = 3 cm: 0.03 · √(12 / (11 · 120)) / 0.1 = 0.0286 ≤ 0.03 < 0.0347 for 10 readings.
+        assert_eq!(c.window_for(0.02, 0.01, 0.1), 11);
+        assert_eq!(ApproachConfig { window: Some(5), ..c }.window_for(0.02, 0.01, 0.1), 5);
+        assert_eq!(ApproachConfig { window: Some(0), ..c }.window_for(0.0, 0.0, 0.1), 2);
+    }
+
+    #[test]
+    fn a_fitted_rate_sees_a_mover_through_range_noise_that_the_difference_does_not() {
+        // Standing; something 0.45 m away on the right closes in at 0.1 m/s, read with ±3 cm of
+        // noise (a fixed pattern of deviations, no generator).
+        let noise = [0.03, -0.03, 0.0, 0.02, -0.02, 0.03, -0.01, -0.03, 0.01, 0.02, -0.02, 0.0];
+        let reading = |k: usize| 0.45 - 0.01 * k as f64 + noise[k % noise.len()];
+        let run = |mut a: Approach, periods: usize| {
+            let mut first = None;
+            for k in 0..periods {
+                let mut s = [MAX_RANGE; COUNT];
+                s[1] = reading(k);
+                if a.update(&s, 0.0, 0.0, 0.1, 0.1 * k as f64) && first.is_none() {
+                    first = Some(k);
+                }
+            }
+            first
+        };
+        let c = ApproachConfig::default();
+        assert_eq!(run(Approach::new(c), 30), None, "period-to-period jumps of ±0.6 m/s hide it");
+        let first = run(Approach::with_window(c, 11), 30).expect("the fitted slope sees it");
+        // The window fills at period 10 and three periods in a row must agree.
+        assert!((12..20).contains(&first), "yielded from period {first}");
+        // A wall, still, with the same noise: never.
+        let mut a = Approach::with_window(c, 11);
+        for k in 0..60 {
+            let mut s = [MAX_RANGE; COUNT];
+            s[1] = 1.2 + noise[k % noise.len()];
+            assert!(!a.update(&s, 0.0, 0.0, 0.1, 0.1 * k as f64), "period {k}");
+        }
+        // A reading without an echo every 8 periods: no window of 11 is ever whole.
+        let mut a = Approach::with_window(c, 11);
+        for k in 0..30 {
+            let mut s = [MAX_RANGE; COUNT];
+            s[1] = if k % 8 == 7 { MAX_RANGE } else { reading(k) };
+            assert!(!a.update(&s, 0.0, 0.0, 0.1, 0.1 * k as f64), "period {k}");
+        }
+    }
 
     #[test]
     fn a_mover_closing_in_makes_the_robot_yield_a_still_wall_does_not() {

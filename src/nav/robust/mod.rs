@@ -122,6 +122,8 @@ pub struct RobustNavigator {
     memory: Option<StateMemory>,
     /// Built at the first period, from the sensors' stated missed-echo rate.
     dropout: Option<Dropout>,
+    /// Whether the sensors' stated model has been taken in (at the first period).
+    sensors_known: bool,
     strengths: Vec<f64>,
     last_odometry: Option<Odometry>,
 }
@@ -136,9 +138,10 @@ impl RobustNavigator {
             map: EchoMap::new(config.map),
             route: config.route.map(Route::new),
             stall: config.stall.map(Stall::new),
-            approach: config.approach.map(Approach::new),
+            approach: None,
             memory: config.memory.map(StateMemory::new),
             dropout: None,
+            sensors_known: false,
             last_odometry: None,
             config,
         }
@@ -188,14 +191,21 @@ impl RobustNavigator {
 
 impl Plugin for RobustNavigator {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = match (&mut self.dropout, &self.config.dropout) {
-            (Some(d), _) => d.bridge(ctx.sim.sensors()),
-            (None, Some(c)) => {
-                let p =
-                    c.missed_echo_probability.unwrap_or(ctx.sim.sensor_model().sonar.missed_echo_probability);
-                self.dropout.insert(Dropout::new(c.periods(p))).bridge(ctx.sim.sensors())
-            }
-            (None, None) => *ctx.sim.sensors(),
+        if !self.sensors_known {
+            // What the sensors' datasheet says (their stated error model), never their errors.
+            let (sonar, dt) = (&ctx.sim.sensor_model().sonar, ctx.sim.control_dt());
+            self.approach = self
+                .config
+                .approach
+                .map(|c| Approach::with_window(c, c.window_for(sonar.sigma_m, sonar.range_fraction, dt)));
+            self.dropout = self.config.dropout.map(|c| {
+                Dropout::new(c.periods(c.missed_echo_probability.unwrap_or(sonar.missed_echo_probability)))
+            });
+            self.sensors_known = true;
+        }
+        let s = match &mut self.dropout {
+            Some(d) => d.bridge(ctx.sim.sensors()),
+            None => *ctx.sim.sensors(),
         };
         let (dt, now) = (ctx.sim.control_dt(), ctx.sim.time());
         // Dead reckoning over the period just ended, at the mean of its two wheel readings.
