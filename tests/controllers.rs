@@ -23,8 +23,13 @@ fn drive(name: &str, world: &World) -> (Outcome, Vec<Point>, Point) {
 }
 
 fn drive_with(choice: Choice, world: &World) -> (Outcome, Vec<Point>, Point) {
+    drive_configured(choice, world, SimConfig::default())
+}
+
+/// The same with the simulation's settings (noise, seed, time limit) given.
+fn drive_configured(choice: Choice, world: &World, config: SimConfig) -> (Outcome, Vec<Point>, Point) {
     let mut driver = controllers::build(&choice).unwrap();
-    let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
+    let mut sim = Simulation::new(world, config).unwrap();
     let mut path = vec![sim.robot().position];
     while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
         path.push(sim.robot().position);
@@ -169,13 +174,7 @@ fn every_controller_is_deterministic() {
     for name in ["robust", "bug2", "vfh", "dwa", "apf"] {
         let (_, a, _) = drive(name, &w);
         let (_, b, _) = drive(name, &w);
-        assert!(
-            a.len() == b.len()
-                && a.iter()
-                    .zip(&b)
-                    .all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits()),
-            "{name}"
-        );
+        assert!(same_path(&a, &b), "{name}");
     }
 }
 
@@ -213,7 +212,14 @@ fn robust_leaves_the_u_trap_without_the_state_memory() {
     assert!(!o.reached, "without the route: {}", o.summary());
 }
 
-/// Runs `world` with `choice` and the sensors' errors drawn from `noise` with `seed`.
+/// Whether two paths are the same, bit for bit.
+fn same_path(a: &[Point], b: &[Point]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits())
+}
+
+/// Runs `world` with `choice` and the sensors' errors drawn from `noise` with `seed`: the outcome
+/// and how far from the target the robot ended.
 fn drive_noisy(
     choice: Choice,
     world: &World,
@@ -221,13 +227,10 @@ fn drive_noisy(
     seed: u64,
     time_limit: f64,
 ) -> (Outcome, f64) {
-    let mut driver = controllers::build(&choice).unwrap();
     let config =
         SimConfig { noise: Some(noise.clone()), seed, time_limit: Some(time_limit), ..SimConfig::default() };
-    let mut sim = Simulation::new(world, config).unwrap();
-    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin]);
-    let miss = sim.robot().position.distance(sim.target_position());
-    (outcome, miss)
+    let (outcome, path, target) = drive_configured(choice, world, config);
+    (outcome, path.last().unwrap().distance(target))
 }
 
 #[test]
@@ -255,6 +258,5 @@ fn the_dropout_bridge_is_inert_with_exact_sensors() {
     let (_, a, _) = drive("robust", &w);
     let without = Choice { without: vec!["dropout".into()], ..Choice::named("robust") };
     let (_, b, _) = drive_with(without, &w);
-    assert_eq!(a.len(), b.len());
-    assert!(a.iter().zip(&b).all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits()));
+    assert!(same_path(&a, &b));
 }

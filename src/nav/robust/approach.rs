@@ -103,11 +103,6 @@ impl Approach {
         Approach { config, window: window.max(2), ..Default::default() }
     }
 
-    /// Readings the closing rate is fitted over.
-    pub fn window(&self) -> usize {
-        self.window
-    }
-
     /// Per sonar, the closing rate fitted over the window (m/s, positive when the reading
     /// grows) and the mean speed over it, once the window is full and every period in it was
     /// comparable.
