@@ -156,6 +156,81 @@ fn batch_equals_single() {
     }
 }
 
+/// Eqs 4–6 as the paper writes them, with nothing skipped: every rule's q_k is the minimum of
+/// its five memberships, and the sums run over all rules in rule-base order.
+fn dense_reference(c: &Controller, input: &Inputs) -> (Accelerations, Vec<f64>) {
+    let p = c.fuzzify(input.to_paper());
+    let q: Vec<f64> = c
+        .rules()
+        .rules()
+        .iter()
+        .map(|r| r.term_indices().map(|t| p[t]).into_iter().fold(1.0, f64::min))
+        .collect();
+    let (mut sum_q, mut sum_l, mut sum_r) = (0.0, 0.0, 0.0);
+    for (q, v) in q.iter().zip(c.rule_outputs()) {
+        sum_q += q;
+        sum_l += q * v[0];
+        sum_r += q * v[1];
+    }
+    let (lo, hi) = c.params().output_bounds();
+    let a = if sum_q > 0.0 {
+        [(sum_l / sum_q).clamp(lo, hi), (sum_r / sum_q).clamp(lo, hi)]
+    } else {
+        [0.0f64.clamp(lo, hi); 2]
+    };
+    (Accelerations::from_paper(a), q)
+}
+
+fn bits(a: Accelerations) -> [u64; 2] {
+    [a.left.to_bits(), a.right.to_bits()]
+}
+
+/// 96 rules: Table I, then Table I again under new numbers with other consequents, so that the
+/// rule sets span two 64-bit words.
+fn two_word_rule_base() -> RuleBase {
+    let paper = RuleBase::paper_all();
+    let again = paper.rules().iter().map(|r| {
+        let mut r = r.mirrored();
+        r.id += 100;
+        r
+    });
+    RuleBase::new(paper.rules().iter().cloned().chain(again).collect()).expect("distinct numbers")
+}
+
+#[test]
+fn skipping_unfired_rules_is_bit_identical_to_the_dense_sums() {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+    let controllers = [
+        Controller::default(),
+        Controller::new(Params::paper_initial(), RuleBase::paper38()),
+        Controller::new(Params::paper_tuned(), two_word_rule_base()),
+    ];
+    let (mut fired, mut fired_beyond_64) = ([0usize; 3], 0);
+    for k in 0..200_000 {
+        let input = Inputs {
+            d_left: odd_value(&mut rng, -0.1, 3.0),
+            d_front: odd_value(&mut rng, -0.1, 3.0),
+            d_right: odd_value(&mut rng, -0.1, 3.0),
+            target_bearing: odd_value(&mut rng, -4.0, 4.0),
+            speed: odd_value(&mut rng, -0.05, 0.2),
+        };
+        let (i, c) = (k % 3, &controllers[k % 3]);
+        let (want, want_q) = dense_reference(c, &input);
+        assert_eq!(bits(c.infer(&input)), bits(want), "{input:?}, controller {i}");
+        let mut q = vec![f64::NAN; c.rules().len()];
+        assert_eq!(bits(c.infer_explained(&input, &mut q)), bits(want), "{input:?}, controller {i}");
+        assert_eq!(
+            q.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            want_q.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
+        fired[i] += want_q.iter().filter(|&&v| v > 0.0).count();
+        fired_beyond_64 += want_q.iter().skip(64).filter(|&&v| v > 0.0).count();
+    }
+    // The inputs reach many rules, also in the second word of the 96-rule base.
+    assert!(fired.iter().all(|&n| n > 100_000) && fired_beyond_64 > 50_000, "{fired:?}, {fired_beyond_64}");
+}
+
 fn distance() -> impl Strategy<Value = f64> {
     prop_oneof![8 => 0.0..3.0f64, 1 => Just(f64::NAN), 1 => Just(f64::INFINITY), 1 => -1.0..0.0f64]
 }

@@ -10,6 +10,11 @@ use super::units::{Accelerations, Inputs, sanitize_paper};
 /// (θ_d, r_s); a rule's firing strength is the minimum of the two pattern minima. Computing the
 /// 14 pattern minima once per inference instead of 5 memberships per rule is what makes
 /// inference cheap, and it gives bit-identical q_k (min is associative).
+///
+/// A rule whose pattern minimum is 0 has q_k = 0 and adds exactly nothing to eq 6's sums
+/// (x + 0 = x and x + (−0) = x for the non-negative Σ q_k and for Σ q_k·v_k, which never becomes
+/// −0), so inference visits only the rules whose two patterns are both live, in rule-base order:
+/// usually 1–8 of 48, the same sums bit for bit, and a chain of additions a sixth as long.
 #[derive(Clone, Copy, Debug)]
 struct CompiledRule {
     obstacle_pattern: u8,
@@ -37,6 +42,10 @@ pub struct Controller {
     params: Params,
     rules: RuleBase,
     compiled: Vec<CompiledRule>,
+    /// For each obstacle pattern (rows 0..8) and each motion pattern (rows 8..16), the rules that
+    /// have it, as a bit set over rule-base order of `words` u64 per row.
+    pattern_rules: Vec<u64>,
+    words: usize,
     /// Smallest and largest output centre: the range every output lies in.
     bounds: (f64, f64),
 }
@@ -65,9 +74,16 @@ impl Controller {
                     v: [n[0][r.then.a_l.index()], n[1][r.then.a_r.index()]],
                 }
             })
-            .collect();
+            .collect::<Vec<CompiledRule>>();
+        let words = compiled.len().div_ceil(64);
+        let mut pattern_rules = vec![0u64; 16 * words];
+        for (k, c) in compiled.iter().enumerate() {
+            let bit = 1u64 << (k % 64);
+            pattern_rules[c.obstacle_pattern as usize * words + k / 64] |= bit;
+            pattern_rules[(8 + c.motion_pattern as usize) * words + k / 64] |= bit;
+        }
         let bounds = params.output_bounds();
-        Controller { params, rules, compiled, bounds }
+        Controller { params, rules, compiled, pattern_rules, words, bounds }
     }
 
     /// The parameter set.
@@ -133,6 +149,8 @@ impl Controller {
     #[inline]
     pub fn infer_paper_explained(&self, u: [f64; 5], strengths: &mut [f64]) -> [f64; 2] {
         assert!(strengths.len() >= self.compiled.len(), "strength buffer shorter than the rule base");
+        // Rules that cannot fire are not visited: their strength is written here.
+        strengths[..self.compiled.len()].fill(0.0);
         self.infer_inner(u, |k, q| strengths[k] = q)
     }
 
@@ -165,14 +183,10 @@ impl Controller {
             }
         }
         let (m, sigma) = (self.params.m(), self.params.sigma());
-        let mut p = [[0.0f64; LANES]; INPUT_TERMS];
-        for (j, row) in p.iter_mut().enumerate() {
+        let p: [[f64; LANES]; INPUT_TERMS] = std::array::from_fn(|j| {
             let t = &INPUT_TERM_TABLE[j];
-            let x = &u[t.input];
-            for lane in 0..LANES {
-                row[lane] = t.shape.eval(x[lane], m[j], sigma[j]);
-            }
-        }
+            t.shape.eval_lanes(&u[t.input], m[j], sigma[j])
+        });
         let (sum_q, sum_l, sum_r) = self.fire(&p, |_, _| {});
         for (lane, o) in out.iter_mut().enumerate() {
             *o = Accelerations::from_paper(self.average(sum_q[lane], sum_l[lane], sum_r[lane]));
@@ -187,7 +201,8 @@ impl Controller {
 
     /// Eqs 5–6's sums for `N` inputs side by side, one per lane (memberships `p[term][lane]`):
     /// Σ q_k, Σ q_k·v_k1, Σ q_k·v_k2, each lane summing in rule order, so that a lane of a batch
-    /// is bit-identical to a single inference (`N` = 1). `record` sees each rule's strengths.
+    /// is bit-identical to a single inference (`N` = 1). `record` sees the strengths of every
+    /// rule that fires in some lane; the others have q_k = 0 in every lane and are skipped.
     ///
     /// Every antecedent is one of 8 obstacle patterns (d_l, d_f, d_r) × 6 target/speed patterns;
     /// the pattern minima are taken once, and a rule's strength is the minimum of its two.
@@ -208,8 +223,8 @@ impl Controller {
                 row[lane] = min(min(l[lane], f[lane]), r[lane]);
             }
         }
-        // Motion patterns: θ_d term × 2 + r_s term. Eight rows (two unused) so that a pattern
-        // index masked to 0..8 needs no bounds check.
+        // Motion patterns: θ_d term × 2 + r_s term. Eight rows (two unused, never live) so that
+        // a pattern index masked to 0..8 needs no bounds check.
         let mut motion = [[0.0f64; N]; 8];
         for (idx, row) in motion.iter_mut().take(6).enumerate() {
             let (d, v) = (&p[term_index(3, idx / 2)], &p[term_index(4, idx % 2)]);
@@ -217,15 +232,37 @@ impl Controller {
                 row[lane] = min(d[lane], v[lane]);
             }
         }
+        // A pattern is live if its minimum is above 0 in some lane (memberships are never NaN).
+        let live = |rows: &[[f64; N]; 8]| -> [u64; 8] {
+            // `|` over the lanes, not `any`: no branch per lane.
+            std::array::from_fn(|i| {
+                0u64.wrapping_sub(rows[i].iter().fold(false, |a, &v| a | (v > 0.0)) as u64)
+            })
+        };
+        let (live_obstacle, live_motion) = (live(&obstacle), live(&motion));
         let (mut sum_q, mut sum_l, mut sum_r) = ([0.0f64; N], [0.0f64; N], [0.0f64; N]);
-        for (k, c) in self.compiled.iter().enumerate() {
-            let (o, m) = (&obstacle[c.obstacle_pattern as usize & 7], &motion[c.motion_pattern as usize & 7]);
-            let q: [f64; N] = std::array::from_fn(|lane| min(o[lane], m[lane]));
-            record(k, &q);
-            for lane in 0..N {
-                sum_q[lane] += q[lane];
-                sum_l[lane] += q[lane] * c.v[0];
-                sum_r[lane] += q[lane] * c.v[1];
+        let words = self.words;
+        for w in 0..words {
+            let (mut by_obstacle, mut by_motion) = (0u64, 0u64);
+            for i in 0..8 {
+                by_obstacle |= self.pattern_rules[i * words + w] & live_obstacle[i];
+                by_motion |= self.pattern_rules[(8 + i) * words + w] & live_motion[i];
+            }
+            // The rules with both patterns live, lowest bit (earliest rule) first.
+            let mut firing = by_obstacle & by_motion;
+            while firing != 0 {
+                let k = w * 64 + firing.trailing_zeros() as usize;
+                firing &= firing - 1;
+                let c = &self.compiled[k];
+                let (o, m) =
+                    (&obstacle[c.obstacle_pattern as usize & 7], &motion[c.motion_pattern as usize & 7]);
+                let q: [f64; N] = std::array::from_fn(|lane| min(o[lane], m[lane]));
+                record(k, &q);
+                for lane in 0..N {
+                    sum_q[lane] += q[lane];
+                    sum_l[lane] += q[lane] * c.v[0];
+                    sum_r[lane] += q[lane] * c.v[1];
+                }
             }
         }
         (sum_q, sum_l, sum_r)

@@ -23,17 +23,38 @@ impl Shape {
     /// Returns a value in `[0, 1]`; NaN inputs give 0.
     #[inline]
     pub fn eval(self, u: f64, m: f64, sigma: f64) -> f64 {
+        self.eval_lanes(&[u], m, sigma)[0]
+    }
+
+    /// [`Shape::eval`] of `N` inputs side by side (the one definition of eqs 1–3; `eval` is
+    /// `N` = 1). The shape is chosen once for all lanes, so each step is a straight loop over
+    /// the lanes that the compiler vectorises.
+    #[inline(always)]
+    pub fn eval_lanes<const N: usize>(self, u: &[f64; N], m: f64, sigma: f64) -> [f64; N] {
         let half = 0.5 * sigma;
-        let ramp = 1.0 - (u - m).abs() / half;
-        let p = match self {
-            Shape::Triangle => ramp,
-            Shape::S if u > m => 1.0,
-            Shape::Z if u < m => 1.0,
-            Shape::S | Shape::Z => ramp,
-        };
+        let mut p = [0.0f64; N];
+        for i in 0..N {
+            p[i] = 1.0 - (u[i] - m).abs() / half;
+        }
+        match self {
+            Shape::Triangle => {}
+            Shape::S => {
+                for i in 0..N {
+                    p[i] = if u[i] > m { 1.0 } else { p[i] };
+                }
+            }
+            Shape::Z => {
+                for i in 0..N {
+                    p[i] = if u[i] < m { 1.0 } else { p[i] };
+                }
+            }
+        }
         // Clip the outside of the support; NaN in `p` (from a NaN `u`) fails the comparison and
         // becomes 0 too.
-        if p > 0.0 { p } else { 0.0 }
+        for v in &mut p {
+            *v = if *v > 0.0 { *v } else { 0.0 };
+        }
+        p
     }
 }
 
@@ -70,6 +91,17 @@ mod tests {
         assert_eq!(Z.eval(60.0, 20.0, 160.0), 0.5);
         assert_eq!(Z.eval(100.0, 20.0, 160.0), 0.0);
         assert_eq!(Z.eval(200.0, 20.0, 160.0), 0.0);
+    }
+
+    #[test]
+    fn lanes_equal_single_evaluations() {
+        let u = [-50.0, 0.0, 19.9, 20.0, 60.0, 100.0, f64::NAN, f64::INFINITY];
+        for shape in [Triangle, S, Z] {
+            let lanes = shape.eval_lanes(&u, 20.0, 160.0);
+            for (x, p) in u.iter().zip(lanes) {
+                assert_eq!(p.to_bits(), shape.eval(*x, 20.0, 160.0).to_bits(), "{shape:?} at {x}");
+            }
+        }
     }
 
     #[test]
