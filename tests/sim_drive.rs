@@ -151,3 +151,26 @@ fn odometer_reads_the_body_not_the_command() {
     assert_eq!(sim.command().left, 0.15);
     assert!(sim.odometry().speed().abs() < 0.01, "{:?}", sim.odometry());
 }
+
+/// The episode's minimum clearance is the minimum of the exact clearance over every physics
+/// step, bit for bit, although the simulation skips the query where it cannot be a new minimum.
+#[test]
+fn the_minimum_clearance_is_the_minimum_over_every_step() {
+    use neurofuzzy_nav::fuzzy::Controller;
+    use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+    for name in ["moving_obstacles", "complex_static"] {
+        let world = support::world(name);
+        let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
+        let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+        let mut min = sim.clearance();
+        let mut steps = 0;
+        while sim.step(&mut [&mut nav as &mut dyn Plugin]) {
+            min = min.min(sim.clearance());
+            steps += 1;
+        }
+        min = min.min(sim.clearance());
+        let o = sim.outcome().expect("finished");
+        assert!(o.reached && steps > 3000 && min < 1.0, "{name}: {steps} steps, nearest {min} m");
+        assert_eq!(o.min_clearance_m.to_bits(), min.to_bits(), "{name}: {} vs {min}", o.min_clearance_m);
+    }
+}

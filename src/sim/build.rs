@@ -6,7 +6,7 @@ use rapier2d::prelude::*;
 use super::contacts::{EventLog, NearPairs};
 use super::drive::Drive;
 use super::metrics::MetricsRecorder;
-use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET};
+use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET, sonar};
 use crate::robot::io::{Sensors, WheelCommand};
 use crate::robot::noise::{self, NoiseError};
 use crate::robot::{ROBOT_RADIUS, RobotSpec};
@@ -139,13 +139,14 @@ impl Simulation {
             telemetry: Telemetry::default(),
             sensors: Sensors::default(),
             noise,
-            metrics: MetricsRecorder::new(start, 0.0, 0.0),
+            metrics: MetricsRecorder::new(start, 0.0, 0.0, 0.0, 0.0),
             finished: None,
             stop_requested: false,
             started: false,
         };
         let d = sim.target_position().distance(start);
-        sim.metrics = MetricsRecorder::new(start, d, sim.clearance());
+        let obstacle_speed = world.movers.iter().map(|m| m.motion.speed_bound()).fold(0.0, f64::max);
+        sim.metrics = MetricsRecorder::new(start, d, sim.clearance(), obstacle_speed, sonar::MAX_RANGE);
         sim.sensors = sim.read_sensors();
         Ok(sim)
     }

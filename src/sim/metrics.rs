@@ -99,7 +99,17 @@ pub(crate) struct MetricsRecorder {
     pub contacts: Vec<Contact>,
     last_position: Point,
     last_clearance: f64,
+    /// Where and when `last_clearance` was computed.
+    last_clearance_at: (Point, f64),
+    /// How fast any obstacle moves at most (the fastest mover), m/s.
+    obstacle_speed: f64,
+    /// How far the clearance query looks: a clearance beyond it reads infinity.
+    clearance_range: f64,
 }
+
+/// Room left for the f32 rounding of computed clearances (µm) when deciding a query cannot lower
+/// the minimum, m.
+const CLEARANCE_MARGIN: f64 = 1e-4;
 
 /// Improvement of the best distance to the target that counts as progress, m.
 pub const PROGRESS_EPSILON: f64 = 0.05;
@@ -108,7 +118,15 @@ pub const PROGRESS_EPSILON: f64 = 0.05;
 const TRACE_EVERY: f64 = 0.5;
 
 impl MetricsRecorder {
-    pub fn new(start: Point, distance: f64, clearance: f64) -> Self {
+    /// Starts at `start` with the clearance there; obstacles move at most `obstacle_speed` (m/s)
+    /// and clearances beyond `clearance_range` (m) read infinity.
+    pub fn new(
+        start: Point,
+        distance: f64,
+        clearance: f64,
+        obstacle_speed: f64,
+        clearance_range: f64,
+    ) -> Self {
         MetricsRecorder {
             trace: std::collections::VecDeque::new(),
             path_length: 0.0,
@@ -119,7 +137,21 @@ impl MetricsRecorder {
             contacts: Vec::new(),
             last_position: start,
             last_clearance: clearance,
+            last_clearance_at: (start, 0.0),
+            obstacle_speed,
+            clearance_range,
         }
+    }
+
+    /// Whether the clearance at `position` and `time` could be at or below the episode's minimum.
+    /// Since it was last computed it can have shrunk by at most the robot's displacement plus the
+    /// fastest obstacle's travel; while that bound stays above the minimum, the minimum cannot
+    /// change, and the query (a tenth of a step among many obstacles) can be skipped with every
+    /// metric bit for bit the same.
+    pub fn clearance_may_set_minimum(&self, position: Point, time: f64) -> bool {
+        let (at, then) = self.last_clearance_at;
+        let shrink = at.distance(position) + self.obstacle_speed * (time - then);
+        self.last_clearance.min(self.clearance_range) - shrink <= self.min_clearance + CLEARANCE_MARGIN
     }
 
     /// The clearance of the latest step (where to look first in the next one).
@@ -127,14 +159,26 @@ impl MetricsRecorder {
         self.last_clearance
     }
 
-    pub fn update(&mut self, time: f64, position: Point, heading: f64, target_distance: f64, clearance: f64) {
+    /// One step's measures; `clearance` when it was computed (see
+    /// [`MetricsRecorder::clearance_may_set_minimum`]).
+    pub fn update(
+        &mut self,
+        time: f64,
+        position: Point,
+        heading: f64,
+        target_distance: f64,
+        clearance: Option<f64>,
+    ) {
         if self.trace.back().is_none_or(|(t, _, _)| time - t >= TRACE_EVERY - 1e-9) {
             self.trace.push_back((time, position, heading));
         }
         self.path_length += self.last_position.distance(position);
         self.last_position = position;
-        self.min_clearance = self.min_clearance.min(clearance);
-        self.last_clearance = clearance;
+        if let Some(clearance) = clearance {
+            self.min_clearance = self.min_clearance.min(clearance);
+            self.last_clearance = clearance;
+            self.last_clearance_at = (position, time);
+        }
         if target_distance < self.best_distance - PROGRESS_EPSILON {
             self.best_distance = target_distance;
             self.last_progress_time = time;
@@ -189,6 +233,35 @@ impl MetricsRecorder {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_clearance_query_is_skipped_only_while_it_cannot_reach_the_minimum() {
+        let at = |x: f64| Point::new(x, 0.0);
+        // 0.5 m at the start; then 0.2 m, then back to 0.5 m at x = 1, t = 10 s.
+        let mut m = MetricsRecorder::new(at(0.0), 5.0, 0.5, 0.0, 2.55);
+        assert!(m.clearance_may_set_minimum(at(0.0), 0.0), "at the minimum itself");
+        m.update(5.0, at(0.5), 0.0, 5.0, Some(0.2));
+        m.update(10.0, at(1.0), 0.0, 5.0, Some(0.5));
+        // Static world: the robot must have moved 0.3 m closer before the minimum is in reach.
+        assert!(!m.clearance_may_set_minimum(at(1.2), 11.0));
+        assert!(!m.clearance_may_set_minimum(at(1.0 - 0.299), 20.0));
+        assert!(m.clearance_may_set_minimum(at(1.0 - 0.3), 20.0));
+        // A skipped step changes nothing; the next computed one is the new reference.
+        m.update(11.0, at(1.1), 0.0, 5.0, None);
+        assert_eq!((m.min_clearance, m.last_clearance()), (0.2, 0.5));
+        m.update(12.0, at(1.1), 0.0, 5.0, Some(0.25));
+        assert!(m.clearance_may_set_minimum(at(1.1 + 0.05), 12.0));
+        // Movers at 0.1 m/s: waiting long enough brings one within reach, without the robot moving.
+        let mut m = MetricsRecorder::new(at(0.0), 5.0, 0.2, 0.1, 2.55);
+        m.update(1.0, at(0.0), 0.0, 5.0, Some(0.5));
+        assert!(!m.clearance_may_set_minimum(at(0.0), 3.9));
+        assert!(m.clearance_may_set_minimum(at(0.0), 4.0));
+        // Nothing in range reads infinity, which only says "beyond the range".
+        let mut m = MetricsRecorder::new(at(0.0), 5.0, 0.3, 0.0, 2.55);
+        m.update(1.0, at(0.0), 0.0, 5.0, Some(f64::INFINITY));
+        assert!(!m.clearance_may_set_minimum(at(2.0), 1.0));
+        assert!(m.clearance_may_set_minimum(at(2.3), 1.0));
+    }
 
     #[test]
     fn summary_reads_as_one_line() {

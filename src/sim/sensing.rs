@@ -19,15 +19,15 @@ impl Simulation {
     /// Calls `f` with every collider the sonars can see whose bounding box meets `aabb`.
     /// Rapier's scene-query tree is built by the first physics step; before it, every collider is
     /// tested directly (same answers, only slower).
-    fn for_each_visible(&self, aabb: Aabb, mut f: impl FnMut(&Collider)) {
+    fn for_each_visible(&self, aabb: Aabb, mut f: impl FnMut(ColliderHandle, &Collider)) {
         if self.step > 0 {
             let query = self.physics.query_pipeline_with_filter(self.sonar_filter());
-            query.intersect_aabb_conservative(aabb).for_each(|(_, c)| f(c));
+            query.intersect_aabb_conservative(aabb).for_each(|(h, c)| f(h, c));
         } else {
             let filter = self.sonar_filter();
             for (h, c) in self.physics.colliders.iter() {
                 if filter.test(&self.physics.bodies, h, c) && c.compute_aabb().intersects(&aabb) {
-                    f(c);
+                    f(h, c);
                 }
             }
         }
@@ -49,9 +49,20 @@ impl Simulation {
     fn sense_with(&self, specular_cos: Option<f32>) -> Sensors {
         let body = &self.physics.bodies[self.chassis];
         let rays = sonar::sonar_rays(body.translation(), body.rotation().angle());
-        let sonar = rays.map(|ray| {
+        let sectors = rays.map(|ray| sonar::sector_aabb(&ray));
+        // One broad-phase query for the whole ring instead of one per sonar: each sonar takes the
+        // candidates whose box meets its sector's, in the query's order. A collider outside a
+        // sector's box has no point in that cone within range, so the readings are unchanged.
+        let ring = sectors[1..].iter().fold(sectors[0], |a, b| a.merged(b));
+        let mut candidates: Vec<(Aabb, ColliderHandle)> = Vec::new();
+        self.for_each_visible(ring, |h, c| candidates.push((c.compute_aabb(), h)));
+        let sonar = std::array::from_fn(|i| {
             let mut reading = sonar::Reading::new(specular_cos);
-            self.for_each_visible(sonar::sector_aabb(&ray), |c| reading.add(&ray, c));
+            for (aabb, h) in &candidates {
+                if aabb.intersects(&sectors[i]) && rays[i].may_see(aabb) {
+                    reading.add(&rays[i], &self.physics.colliders[*h]);
+                }
+            }
             reading.distance()
         });
         let r = self.robot();
@@ -92,7 +103,7 @@ impl Simulation {
         let r = reach as Real;
         let aabb = Aabb::new(c - Vector::splat(r), c + Vector::splat(r));
         let mut nearest = f64::INFINITY;
-        self.for_each_visible(aabb, |co| {
+        self.for_each_visible(aabb, |_, co| {
             let d = co.shape().distance_to_point(co.position(), c, true) as f64;
             nearest = nearest.min(d);
         });

@@ -19,13 +19,25 @@ pub struct SonarRay {
     pub origin: Vector,
     /// Direction of the cone's axis, world frame, rad.
     pub angle: Real,
+    /// Unit vectors along the axis and the cone's two edges, and the cosine of the half cone:
+    /// taken once per sweep instead of once per candidate obstacle.
+    axis: Vector,
+    edges: [Vector; 2],
+    cos_half: Real,
 }
 
 /// The sensors' poses for a robot at `position` with `heading` (rad).
 pub fn sonar_rays(position: Vector, heading: Real) -> [SonarRay; 9] {
+    let half = half_cone();
     ANGLES_DEG.map(|a| {
         let angle = heading + (a as Real).to_radians();
-        SonarRay { origin: position + Vector::new(angle.cos(), angle.sin()) * RING_RADIUS as Real, angle }
+        SonarRay {
+            origin: position + Vector::new(angle.cos(), angle.sin()) * RING_RADIUS as Real,
+            angle,
+            axis: dir(angle),
+            edges: [dir(angle - half), dir(angle + half)],
+            cos_half: half.cos(),
+        }
     })
 }
 
@@ -35,6 +47,30 @@ fn dir(angle: Real) -> Vector {
 
 fn half_cone() -> Real {
     (CONE_DEG as Real / 2.0).to_radians()
+}
+
+/// How far outside a cone's edge a box must lie to be passed over: room for the f32 rounding of
+/// the boxes and of the cone test in [`Reading::add`] (which work to about a µm), m.
+const CONE_MARGIN: Real = 1e-4;
+
+impl SonarRay {
+    /// Whether the cone might see anything inside `aabb`. A box wholly beyond one of the cone's
+    /// edges holds no point the sonar can hear, neither one facing it nor one on an edge ray, so
+    /// passing over it leaves the reading as it was (and saves the edge rays' casts).
+    pub fn may_see(&self, aabb: &Aabb) -> bool {
+        let [right, left] = self.edges;
+        let corners = [
+            aabb.mins,
+            aabb.maxs,
+            Vector::new(aabb.mins.x, aabb.maxs.y),
+            Vector::new(aabb.maxs.x, aabb.mins.y),
+        ];
+        // For a cone narrower than 180°, inside means counter-clockwise of the right edge and
+        // clockwise of the left one.
+        let beyond =
+            |side: &dyn Fn(Vector) -> Real| corners.iter().all(|c| side(*c - self.origin) < -CONE_MARGIN);
+        !(beyond(&|v| right.perp_dot(v)) || beyond(&|v| v.perp_dot(left)))
+    }
 }
 
 /// Bounding box of a sensor's cone out to the maximum range: the broad-phase query of a sweep.
@@ -84,7 +120,6 @@ impl Reading {
         if self.best <= 0.0 {
             return;
         }
-        let half = half_cone();
         let (shape, pose) = (co.shape(), co.position());
         let proj = shape.project_point(pose, s.origin, true);
         if proj.is_inside {
@@ -96,7 +131,7 @@ impl Reading {
         if len >= self.best {
             return; // nothing of this shape is nearer than its nearest point
         }
-        if d.dot(dir(s.angle)) >= half.cos() * len {
+        if d.dot(s.axis) >= s.cos_half * len {
             // The nearest point faces the sensor (normal incidence): it always echoes.
             self.best = len;
             return;
@@ -104,8 +139,8 @@ impl Reading {
         // Only a flat surface reflects the pulse away; a cylinder always has a part facing the
         // sensor, and the nearest in-cone point is where its incidence is least.
         let specular = self.specular_cos.filter(|_| shape.as_ball().is_none());
-        for edge in [s.angle - half, s.angle + half] {
-            let ray = Ray::new(s.origin, dir(edge));
+        for edge in s.edges {
+            let ray = Ray::new(s.origin, edge);
             match specular {
                 None => {
                     if let Some(toi) = shape.cast_ray(pose, &ray, self.best, true) {

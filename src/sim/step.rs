@@ -78,7 +78,10 @@ impl Simulation {
     fn measure(&mut self, plugins: &mut [&mut dyn Plugin]) -> f64 {
         let r = self.robot();
         let distance = self.target_position().distance(r.position);
-        let clearance = self.clearance_near(self.metrics.last_clearance());
+        let clearance = self
+            .metrics
+            .clearance_may_set_minimum(r.position, self.time)
+            .then(|| self.clearance_near(self.metrics.last_clearance()));
         self.metrics.update(self.time, r.position, r.heading, distance, clearance);
         for p in plugins.iter_mut() {
             p.on_step(self);

@@ -65,6 +65,14 @@ impl Motion {
         }
     }
 
+    /// The largest speed it ever moves at, m/s: how far it can travel in a time, at most.
+    pub fn speed_bound(&self) -> f64 {
+        match self {
+            Motion::Fixed(_) => 0.0,
+            Motion::Path { speed, .. } | Motion::Circle { speed, .. } => speed.abs(),
+        }
+    }
+
     /// Velocity at time `t` (m/s), by central difference of [`Motion::position`] over 1 ms.
     pub fn velocity(&self, t: f64) -> Point {
         let h = 5e-4;
