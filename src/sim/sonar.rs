@@ -168,3 +168,32 @@ impl Reading {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn boxed(x0: Real, y0: Real, x1: Real, y1: Real) -> Aabb {
+        Aabb::new(Vector::new(x0, y0), Vector::new(x1, y1))
+    }
+
+    #[test]
+    fn a_box_is_passed_over_only_when_wholly_beyond_an_edge() {
+        // The front sonar of a robot at the origin heading +x: its cone spans ±12.5°.
+        let front = sonar_rays(Vector::ZERO, 0.0)[4];
+        assert_eq!(ANGLES_DEG[4], 0.0);
+        let o = front.origin;
+        assert!(front.may_see(&boxed(o.x + 1.0, -0.1, o.x + 1.2, 0.1)), "straight ahead");
+        assert!(
+            front.may_see(&boxed(o.x + 1.0, 0.2, o.x + 1.2, 0.4)),
+            "across the left edge (tan 12.5° ≈ 0.22)"
+        );
+        assert!(front.may_see(&boxed(o.x - 0.1, -0.1, o.x + 0.1, 0.1)), "around the sensor itself");
+        assert!(!front.may_see(&boxed(o.x + 1.0, 0.3, o.x + 1.2, 0.5)), "left of the cone");
+        assert!(!front.may_see(&boxed(o.x + 1.0, -0.5, o.x + 1.2, -0.3)), "right of the cone");
+        assert!(!front.may_see(&boxed(o.x - 1.2, -0.1, o.x - 1.0, 0.1)), "behind the sensor");
+        // Within the margin of an edge counts as seen: the test must never miss an echo.
+        let edge_y: Real = 12.5f32.to_radians().tan(); // the left edge, 1 m ahead of the sensor
+        assert!(front.may_see(&boxed(o.x + 1.0, edge_y + 0.5 * CONE_MARGIN, o.x + 1.0, edge_y + 0.1)));
+    }
+}
