@@ -6,7 +6,7 @@
 //! maximum over the rule base (per-dimension min–max), so every input and both outputs weigh the
 //! same whatever their units. Distances are Euclidean in that space.
 
-use crate::fuzzy::{Controller, Params, RuleBase, RuleError};
+use crate::fuzzy::{Accelerations, Controller, Inputs, Params, RuleBase, RuleError};
 
 use super::dataset::Dataset;
 
@@ -89,15 +89,20 @@ pub struct Removal {
 /// RMS difference in cm/s² (over samples and both wheels) between two controllers' outputs on
 /// the inputs of `data` (all samples, or those listed in `only`).
 pub fn output_rms(a: &Controller, b: &Controller, data: &Dataset, only: Option<&[usize]>) -> f64 {
-    let diff = |s: &super::dataset::TrainingSample| {
-        let (ya, yb) = (a.infer(&s.inputs).to_paper(), b.infer(&s.inputs).to_paper());
-        (ya[0] - yb[0]).powi(2) + (ya[1] - yb[1]).powi(2)
+    let inputs: Vec<Inputs> = match only {
+        Some(idx) => idx.iter().map(|&i| data.samples[i].inputs).collect(),
+        None => data.samples.iter().map(|s| s.inputs).collect(),
     };
-    let (sum, n): (f64, usize) = match only {
-        Some(idx) => (idx.iter().map(|&i| diff(&data.samples[i])).sum(), idx.len()),
-        None => (data.samples.iter().map(diff).sum(), data.samples.len()),
-    };
-    (sum / (2 * n.max(1)) as f64).sqrt()
+    let (ya, yb) = (outputs(a, &inputs), outputs(b, &inputs));
+    let sum: f64 = ya.iter().zip(&yb).map(|(ya, yb)| (ya[0] - yb[0]).powi(2) + (ya[1] - yb[1]).powi(2)).sum();
+    (sum / (2 * inputs.len().max(1)) as f64).sqrt()
+}
+
+/// The controller's outputs (cm/s²) for many inputs, in one batch.
+fn outputs(c: &Controller, inputs: &[Inputs]) -> Vec<[f64; 2]> {
+    let mut out = vec![Accelerations::default(); inputs.len()];
+    c.infer_batch(inputs, &mut out);
+    out.iter().map(Accelerations::to_paper).collect()
 }
 
 /// Beyond the paper: removes rules one at a time, each time the one whose removal changes the
@@ -116,7 +121,8 @@ pub fn prune_behavioural(
     delta: f64,
 ) -> Result<(RuleBase, Vec<Removal>), RuleError> {
     let full = Controller::new(params.clone(), rules.clone());
-    let reference: Vec<[f64; 2]> = data.samples.iter().map(|s| full.infer(&s.inputs).to_paper()).collect();
+    let inputs: Vec<Inputs> = data.samples.iter().map(|s| s.inputs).collect();
+    let reference = outputs(&full, &inputs);
     // Each rule's support: the samples on which it fires in the full rule base.
     let mut strengths = vec![0.0; rules.len()];
     let mut support: Vec<Vec<usize>> = vec![Vec::new(); rules.len()];
