@@ -30,6 +30,12 @@ fn min(a: f64, b: f64) -> f64 {
     if a < b { a } else { b }
 }
 
+/// `max` for values known not to be NaN, as [`min`].
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
 /// The neurofuzzy controller: a parameter set and a rule base, ready to infer.
 ///
 /// Inference is total: any input, NaN and infinities included, gives finite accelerations within
@@ -234,10 +240,10 @@ impl Controller {
         }
         // A pattern is live if its minimum is above 0 in some lane (memberships are never NaN).
         let live = |rows: &[[f64; N]; 8]| -> [u64; 8] {
-            // `|` over the lanes, not `any`: no branch per lane.
-            std::array::from_fn(|i| {
-                0u64.wrapping_sub(rows[i].iter().fold(false, |a, &v| a | (v > 0.0)) as u64)
-            })
+            // The largest lane, not `any`: a vector max instead of a branch per lane.
+            std::array::from_fn(
+                |i| if rows[i].iter().fold(0.0, |a, &v| max(a, v)) > 0.0 { u64::MAX } else { 0 },
+            )
         };
         let (live_obstacle, live_motion) = (live(&obstacle), live(&motion));
         let (mut sum_q, mut sum_l, mut sum_r) = ([0.0f64; N], [0.0f64; N], [0.0f64; N]);
