@@ -208,7 +208,9 @@ impl Simulation {
         &self.physics
     }
     /// The Rapier world, mutable: for benchmarks and experiments that need the bare physics
-    /// (stepping it directly bypasses the drive, the movers and the metrics).
+    /// (stepping it directly bypasses the drive, the movers and the metrics). The minimum
+    /// clearance assumes obstacles move only as the world file says: one added or moved here
+    /// may come closer unmeasured until the robot or a mover has moved enough to look again.
     pub fn physics_mut(&mut self) -> &mut PhysicsWorld {
         &mut self.physics
     }
