@@ -114,7 +114,13 @@ impl Simulation {
     }
 }
 
+/// Moves a kinematic body to where its motion puts it at `t`. A body standing still is left
+/// alone: touching any body, even with its own position, makes Rapier treat the set of active
+/// bodies as changed and rebuild its solver layout for the next step.
 fn set_kinematic(physics: &mut PhysicsWorld, body: RigidBodyHandle, motion: &Motion, t: f64) {
+    if matches!(motion, Motion::Fixed(_)) {
+        return;
+    }
     if let Some(b) = physics.bodies.get_mut(body) {
         b.set_next_kinematic_translation(vector(motion.position(t)));
     }
