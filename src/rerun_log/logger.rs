@@ -126,7 +126,9 @@ impl RerunLogger {
     /// The world's static geometry and the entities' fixed looks, flushed to the sink before any
     /// per-period data: a viewer reading the file draws the obstacles from the first period on
     /// (left in the SDK's batcher, they reached the file after the whole run's data, and a
-    /// viewer still loading a long recording showed none).
+    /// viewer still loading a long recording showed none). The flush is asynchronous: the SDK
+    /// hands the batcher's chunks to the sink before it returns, so they still come first, and
+    /// the simulation does not wait for the file writer.
     fn log_static_world(&mut self, sim: &Simulation) -> Result<(), RerunError> {
         let world = sim.world();
         // Rerun's 2D views draw y downwards (image convention); flip the map so that the world's
@@ -170,7 +172,7 @@ impl RerunLogger {
                 &rerun::LineStrips2D::new([pts]).with_colors([Color::from_rgb(40, 170, 80)]),
             )?;
         }
-        Ok(self.rec.flush_blocking()?)
+        Ok(self.rec.flush_async()?)
     }
 
     /// Copies this period's numbers; nothing is built or sent here.

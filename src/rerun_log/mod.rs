@@ -49,8 +49,11 @@ pub enum RerunError {
     Flush(#[from] rerun::sink::SinkFlushError),
 }
 
-/// Periods buffered before they are handed to the encoder thread.
-pub const FLUSH_EVERY: usize = 100;
+/// Periods buffered before they are handed to the encoder thread (100 s of a 0.1-s period). Each
+/// hand-over becomes one chunk per entity, and the file writer's cost is mostly per chunk: at 100
+/// periods it spent about 50 ms of CPU on the main example's recording, at 1000 about 15 ms,
+/// time taken from the simulation thread on a two-core machine.
+pub const FLUSH_EVERY: usize = 1000;
 
 /// The timeline the recordings are played on.
 pub const TIMELINE: &str = "sim_time";
