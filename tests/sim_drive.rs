@@ -174,3 +174,26 @@ fn the_minimum_clearance_is_the_minimum_over_every_step() {
         assert_eq!(o.min_clearance_m.to_bits(), min.to_bits(), "{name}: {} vs {min}", o.min_clearance_m);
     }
 }
+
+/// The target's kinematic body is where its motion puts it after every step, whether it moves
+/// (Fig 14's target on a line) or stands still (a standing target's body is never touched).
+#[test]
+fn the_target_body_follows_its_motion_every_step() {
+    use neurofuzzy_nav::fuzzy::Controller;
+    use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+    for (name, moves) in [("target_line", true), ("u_trap", false)] {
+        let world = support::world(name);
+        let start = world.target.position(0.0);
+        let mut sim =
+            Simulation::new(&world, SimConfig { time_limit: Some(60.0), ..SimConfig::default() }).unwrap();
+        let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+        let mut steps = 0;
+        while sim.step(&mut [&mut nav as &mut dyn Plugin]) {
+            let (at, want) = (sim.target_position(), world.target.position(sim.time()));
+            assert!(at.distance(want) < 1e-5, "{name} at {} s: {at:?} vs {want:?}", sim.time());
+            steps += 1;
+        }
+        let moved = sim.target_position().distance(start);
+        assert!(steps >= 5999 && (moved > 1.0) == moves, "{name}: {steps} steps, target moved {moved} m");
+    }
+}
