@@ -208,13 +208,7 @@ fn skipping_unfired_rules_is_bit_identical_to_the_dense_sums() {
     ];
     let (mut fired, mut fired_beyond_64) = ([0usize; 3], 0);
     for k in 0..200_000 {
-        let input = Inputs {
-            d_left: odd_value(&mut rng, -0.1, 3.0),
-            d_front: odd_value(&mut rng, -0.1, 3.0),
-            d_right: odd_value(&mut rng, -0.1, 3.0),
-            target_bearing: odd_value(&mut rng, -4.0, 4.0),
-            speed: odd_value(&mut rng, -0.05, 0.2),
-        };
+        let input = odd_inputs(&mut rng, (-0.1, 3.0), 4.0, (-0.05, 0.2));
         let (i, c) = (k % 3, &controllers[k % 3]);
         let (want, want_q) = dense_reference(c, &input);
         assert_eq!(bits(c.infer(&input)), bits(want), "{input:?}, controller {i}");
@@ -283,6 +277,23 @@ proptest! {
 
 /// One input value: in the working range mostly, else one of the values that break arithmetic
 /// (NaN, ±∞, ±0, subnormals, ±1e300, the extremes of f64).
+/// Five odd values as controller inputs: the three distances in `distance`, the bearing within
+/// ±`bearing`, the speed in `speed` (drawn in field order).
+fn odd_inputs(
+    rng: &mut rand_chacha::ChaCha8Rng,
+    distance: (f64, f64),
+    bearing: f64,
+    speed: (f64, f64),
+) -> Inputs {
+    Inputs {
+        d_left: odd_value(rng, distance.0, distance.1),
+        d_front: odd_value(rng, distance.0, distance.1),
+        d_right: odd_value(rng, distance.0, distance.1),
+        target_bearing: odd_value(rng, -bearing, bearing),
+        speed: odd_value(rng, speed.0, speed.1),
+    }
+}
+
 fn odd_value(rng: &mut rand_chacha::ChaCha8Rng, lo: f64, hi: f64) -> f64 {
     use rand::Rng;
     match rng.random_range(0..24) {
@@ -329,13 +340,7 @@ fn a_million_odd_inputs_give_finite_outputs_within_the_output_centres() {
         })
         .collect();
     for k in 0..1_000_000 {
-        let inputs = Inputs {
-            d_left: odd_value(&mut rng, -1.0, 4.0),
-            d_front: odd_value(&mut rng, -1.0, 4.0),
-            d_right: odd_value(&mut rng, -1.0, 4.0),
-            target_bearing: odd_value(&mut rng, -10.0, 10.0),
-            speed: odd_value(&mut rng, -0.3, 0.3),
-        };
+        let inputs = odd_inputs(&mut rng, (-1.0, 4.0), 10.0, (-0.3, 0.3));
         let (c, (lo, hi)) = &controllers[k % controllers.len()];
         for v in c.infer(&inputs).to_paper() {
             assert!(v.is_finite() && (lo - 1e-12..=hi + 1e-12).contains(&v), "{inputs:?} gave {v}");
