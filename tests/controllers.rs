@@ -8,7 +8,7 @@ mod support;
 use neurofuzzy_nav::baselines::bug2::{Bug2, Bug2Config};
 use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::generate::{self, Kind};
-use neurofuzzy_nav::nav::RobustConfig;
+use neurofuzzy_nav::nav::{RobustConfig, channels};
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
@@ -210,6 +210,33 @@ fn robust_leaves_the_u_trap_without_the_state_memory() {
     let choice = Choice { without: vec!["route".into()], ..Choice::named("robust") };
     let (o, _, _) = drive_with(choice, &w);
     assert!(!o.reached, "without the route: {}", o.summary());
+}
+
+#[test]
+fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
+    // World 0 of `benches/suites/maze.ron` (seed 1): the robot stalls beside wall ends. Each
+    // escape turns until the strip ahead is open, then drives on; measured on the simulated
+    // robot, the drives must take it somewhere (before they could not start: the strip ahead
+    // was measured only 0.1 m out, never the 0.3 m the escape waits for), and it must get out.
+    let maze = generate::generate(&Kind::default_named("maze").unwrap(), 1, 0).unwrap();
+    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut sim = Simulation::new(&maze, SimConfig::default()).unwrap();
+    let (mut escapes, mut driven, mut was_escaping) = (0, 0.0, false);
+    let mut last = sim.robot().position;
+    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+        let escape = sim.telemetry().get(&channels::ESCAPE).unwrap_or(0.0);
+        let here = sim.robot().position;
+        if escape == 2.0 {
+            driven += here.distance(last);
+        }
+        escapes += (escape != 0.0 && !was_escaping) as u32;
+        was_escaping = escape != 0.0;
+        last = here;
+    }
+    let o = sim.outcome().unwrap();
+    assert!(escapes >= 1, "no stall to escape from: {}", o.summary());
+    assert!(driven >= 0.2, "{escapes} escapes drove the robot {driven:.3} m in all");
+    assert!(o.reached && o.collisions == 0, "{}", o.summary());
 }
 
 /// Whether two paths are the same, bit for bit.

@@ -120,11 +120,6 @@ impl Clearance {
     pub fn ahead(&self, near: f64) -> f64 {
         if self.sweep < near { self.sweep } else { self.map }
     }
-
-    /// The nearer of the two.
-    pub fn nearest(&self) -> f64 {
-        self.sweep.min(self.map)
-    }
 }
 
 /// The command with its forward speed capped by the clearance ahead (the map's, and within

@@ -228,13 +228,16 @@ impl Plugin for RobustNavigator {
             (None, None) => s.target.bearing,
         };
         // The strip ahead, once for the stall and the guard (with the guard's margins, its
-        // defaults when it is off); measured again only if the stall marks the map.
+        // defaults when it is off); measured again only if the stall marks the map. Both go by
+        // the same figure, what the guard lets the robot drive: the sweep's within `near`, the
+        // map's beyond (not the nearer of the two: the sweep looks only `near` out, so the
+        // escape's "open" and "clear" would never be met).
         let strip = self.config.guard.unwrap_or_default();
         let mut clearance = (self.stall.is_some() || self.config.guard.is_some())
             .then(|| guard::Clearance::of(&s.sonar, &self.map, pose, &strip));
         let escape = match (&mut self.stall, clearance) {
             (Some(stall), Some(ahead)) => {
-                let (escape, mark) = stall.update(pose, bearing, ahead.nearest(), now);
+                let (escape, mark) = stall.update(pose, bearing, ahead.ahead(strip.near), now);
                 if let Some(spot) = mark {
                     self.map.mark_obstacle(spot, 0.12);
                     clearance = Some(guard::Clearance::of(&s.sonar, &self.map, pose, &strip));
