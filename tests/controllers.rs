@@ -271,12 +271,14 @@ fn robust_bridges_missed_echoes_in_a_barn_world() {
         assert!(o.reached && o.collisions == 0, "seed {seed}: {}", o.summary());
         assert!(o.time_s < 150.0, "seed {seed}: {} s", o.time_s);
         assert!(miss <= w.reach_radius + 0.01, "seed {seed}: ends {miss} m from the target");
+        // Without the bridge, each missed echo carves its cone free in the echo map: the
+        // route and the guard lose the cylinders, and the robot stalls among them; the stall
+        // escape gets it out of some, but no seed gets through in 200 s (two did in 234 and
+        // 275 s, two not in 300 s).
+        let without = Choice { without: vec!["dropout".into()], ..Choice::named("robust") };
+        let (o, _) = drive_noisy(without, &w, &typical, seed, 200.0);
+        assert!(!o.reached, "seed {seed} without dropout: {}", o.summary());
     }
-    // Without the bridge, each missed echo carves its cone free in the echo map: it does not
-    // get through in 300 s.
-    let without = Choice { without: vec!["dropout".into()], ..Choice::named("robust") };
-    let (o, _) = drive_noisy(without, &w, &typical, 0, 300.0);
-    assert!(!o.reached, "without dropout: {}", o.summary());
 }
 
 #[test]
