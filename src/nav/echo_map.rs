@@ -66,6 +66,8 @@ pub struct EchoMap {
     stamp: Vec<f32>,
     /// Cells that ever held an echo (the only ones that can be occupied), for planning.
     touched: Vec<usize>,
+    /// Whether each cell is in `touched`.
+    listed: Vec<bool>,
     now: f64,
 }
 
@@ -81,6 +83,7 @@ impl EchoMap {
             evidence: vec![0.0; n * n],
             stamp: vec![f32::NEG_INFINITY; n * n],
             touched: Vec::new(),
+            listed: vec![false; n * n],
             now: 0.0,
         }
     }
@@ -112,7 +115,10 @@ impl EchoMap {
     fn add(&mut self, k: usize, delta: f32) {
         let c = self.config.clamp;
         let e = (self.current(k) + delta).clamp(-c, c);
-        if delta > 0.0 && self.stamp[k] == f32::NEG_INFINITY {
+        // Listed at its first echo, whatever evidence came before (a cell first shown free and
+        // later echoing must still reach the planner).
+        if delta > 0.0 && !self.listed[k] {
+            self.listed[k] = true;
             self.touched.push(k);
         }
         self.evidence[k] = e;
@@ -149,6 +155,9 @@ impl EchoMap {
 
     /// Forgets everything.
     pub fn clear(&mut self) {
+        for &k in &self.touched {
+            self.listed[k] = false;
+        }
         self.touched.clear();
         self.evidence.iter_mut().for_each(|e| *e = 0.0);
     }
