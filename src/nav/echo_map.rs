@@ -311,4 +311,29 @@ mod tests {
         let (i, j) = g.cell_floor(0.5, 0.0);
         assert!(!g.blocked[j * g.nx + i]);
     }
+
+    #[test]
+    fn every_echoing_cell_reaches_the_planner_whatever_came_before() {
+        // (On a cell corner: the four cells round it are within 0.08 m.)
+        let wall = Point::new(1.1, 0.0);
+        let planned = |m: &EchoMap| m.obstacles().any(|q| q.distance(wall) < 0.08);
+        // First shown free (a reading beyond it), then echoing: an obstacle for the guard and
+        // for the planner alike.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.update(OdomPose::default(), &sweep(2.0), 0.0);
+        assert!(!m.occupied(wall));
+        for k in 1..=3 {
+            m.update(OdomPose::default(), &sweep(1.0), 0.1 * k as f64);
+        }
+        assert!(m.occupied(wall) && m.near_obstacle(wall, 0.08));
+        assert!(planned(&m), "shown free before it echoed, and not planned round");
+        // After the map is cleared, a new echo is planned round again.
+        m.clear();
+        assert!(!planned(&m));
+        for k in 4..=6 {
+            m.update(OdomPose::default(), &sweep(1.0), 0.1 * k as f64);
+        }
+        assert!(planned(&m), "echoing after a clear, and not planned round");
+        assert_eq!(m.obstacles().count(), m.touched.iter().filter(|&&k| m.current(k) > 0.5).count());
+    }
 }
