@@ -275,8 +275,6 @@ proptest! {
     }
 }
 
-/// One input value: in the working range mostly, else one of the values that break arithmetic
-/// (NaN, ±∞, ±0, subnormals, ±1e300, the extremes of f64).
 /// Five odd values as controller inputs: the three distances in `distance`, the bearing within
 /// ±`bearing`, the speed in `speed` (drawn in field order).
 fn odd_inputs(
@@ -294,6 +292,8 @@ fn odd_inputs(
     }
 }
 
+/// One input value: in the working range mostly, else one of the values that break arithmetic
+/// (NaN, ±∞, ±0, subnormals, ±1e300, the extremes of f64).
 fn odd_value(rng: &mut rand_chacha::ChaCha8Rng, lo: f64, hi: f64) -> f64 {
     use rand::Rng;
     match rng.random_range(0..24) {

@@ -217,34 +217,36 @@ fn the_noise_term_files_are_the_typical_profile_with_terms_zeroed() {
     // benches/noise/terms/: the README's "which part of the noise" tables run these. Each field
     // is either the typical profile's or zero (None), and the names say which are kept.
     let t = NoiseModel::typical();
-    let keeps = |name: &str| -> [bool; 7] {
+    // Which of the typical profile's terms each file keeps: range noise, missed echoes,
+    // specular misses, the odometer's terms.
+    let keeps = |name: &str| {
         let sonar = matches!(name, "sonar_only" | "all_but_missed" | "no_specular");
-        let odo = matches!(name, "odometer_only" | "all_but_missed" | "no_specular");
         let range = sonar || name == "range_only";
         let missed = matches!(name, "sonar_only" | "missed_only" | "no_specular");
         let specular = matches!(name, "sonar_only" | "all_but_missed" | "specular_only");
-        [range, range, missed, specular, odo, odo, odo]
+        let odo = matches!(name, "odometer_only" | "all_but_missed" | "no_specular");
+        (range, missed, specular, odo)
     };
     let mut names = Vec::new();
     for entry in std::fs::read_dir(support::repo("benches/noise/terms")).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
         let m = NoiseModel::load(&path).unwrap();
-        let k = keeps(&name);
+        let (range, missed, specular, odo) = keeps(&name);
         let pick = |keep: bool, v: f64| if keep { v } else { 0.0 };
         let expected = NoiseModel {
             sonar: SonarNoise {
-                sigma_m: pick(k[0], t.sonar.sigma_m),
-                range_fraction: pick(k[1], t.sonar.range_fraction),
-                missed_echo_probability: pick(k[2], t.sonar.missed_echo_probability),
-                specular_incidence_deg: t.sonar.specular_incidence_deg.filter(|_| k[3]),
+                sigma_m: pick(range, t.sonar.sigma_m),
+                range_fraction: pick(range, t.sonar.range_fraction),
+                missed_echo_probability: pick(missed, t.sonar.missed_echo_probability),
+                specular_incidence_deg: t.sonar.specular_incidence_deg.filter(|_| specular),
                 ..t.sonar
             },
             odometry: OdometryNoise {
-                slip: pick(k[4], t.odometry.slip),
-                wheel_mismatch: pick(k[5], t.odometry.wheel_mismatch),
-                sigma_m_s: pick(k[6], t.odometry.sigma_m_s),
-                speed_fraction: pick(k[6], t.odometry.speed_fraction),
+                slip: pick(odo, t.odometry.slip),
+                wheel_mismatch: pick(odo, t.odometry.wheel_mismatch),
+                sigma_m_s: pick(odo, t.odometry.sigma_m_s),
+                speed_fraction: pick(odo, t.odometry.speed_fraction),
             },
             faults: vec![],
         };

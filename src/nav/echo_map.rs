@@ -334,6 +334,8 @@ mod tests {
             m.update(OdomPose::default(), &sweep(1.0), 0.1 * k as f64);
         }
         assert!(planned(&m), "echoing after a clear, and not planned round");
-        assert_eq!(m.obstacles().count(), m.touched.iter().filter(|&&k| m.current(k) > 0.5).count());
+        // The planner's obstacles are the guard's: every occupied cell near the robot, listed.
+        let near = |m: &EchoMap| m.obstacles_near(Point::default(), 2.0).count();
+        assert_eq!(m.obstacles().filter(|q| q.norm() <= 2.0).count(), near(&m));
     }
 }
