@@ -42,7 +42,7 @@ pub struct EchoMapConfig {
 impl Default for EchoMapConfig {
     fn default() -> Self {
         EchoMapConfig {
-            cell: 0.1,
+            cell: 0.05,
             half_extent: 30.0,
             arc_share: 0.5,
             hit: 1.0,

@@ -35,7 +35,7 @@ pub struct RouteConfig {
 
 impl Default for RouteConfig {
     fn default() -> Self {
-        RouteConfig { replan_every: 1.0, lookahead: 0.8, margin: 0.04, plan_margin: 4.0, goal_radius: 0.1 }
+        RouteConfig { replan_every: 1.0, lookahead: 0.8, margin: 0.0, plan_margin: 4.0, goal_radius: 0.1 }
     }
 }
 
