@@ -11,7 +11,7 @@ use neurofuzzy_nav::generate::{self, Kind};
 use neurofuzzy_nav::nav::{RobustConfig, channels};
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{ContactWith, Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Point, World};
 
 use support::{repo, world, world_from};
@@ -237,6 +237,35 @@ fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
     assert!(escapes >= 1, "no stall to escape from: {}", o.summary());
     assert!(driven >= 0.1, "{escapes} escapes drove the robot {driven:.3} m in all");
     assert!(o.reached && o.collisions == 0, "{}", o.summary());
+}
+
+#[test]
+fn the_retreat_backs_the_robot_out_of_a_movers_way() {
+    // World 5 of `benches/suites/crossing.ron` (seed 1): a mover comes across the robot's way
+    // from the front right. Standing to let it pass (the approach strategy alone) parks the
+    // robot in its path and it is hit; backing up along the trail lets it pass. Measured on the
+    // simulated robot: while retreating, it moves backwards (against its heading).
+    let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, 5).unwrap();
+    let without = Choice { without: vec!["retreat".into()], ..Choice::named("robust") };
+    let (o, _, _) = drive_with(without, &world);
+    assert!(
+        o.contacts.iter().any(|c| matches!(c.with, ContactWith::Mover(_))),
+        "without the retreat: {}",
+        o.summary()
+    );
+    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
+    let (mut backed, mut last) = (0.0, sim.robot());
+    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+        let now = sim.robot();
+        if sim.telemetry().get(&channels::YIELDING) == Some(2.0) {
+            backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
+        }
+        last = now;
+    }
+    let o = sim.outcome().unwrap();
+    assert!(o.reached && o.collisions == 0, "{}", o.summary());
+    assert!(backed >= 0.3, "backed up {backed:.3} m in all");
 }
 
 /// Whether two paths are the same, bit for bit.

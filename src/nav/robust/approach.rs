@@ -88,6 +88,8 @@ pub struct Approach {
     /// Per sonar, periods in a row its echo has closed in.
     closing_for: [u32; COUNT],
     until: f64,
+    /// Whether the last update saw an approach (not only held the yield).
+    seen: bool,
     /// Periods in which the robot yielded.
     pub yields: u64,
 }
@@ -156,6 +158,7 @@ impl Approach {
             });
             (rates, speed)
         };
+        self.seen = false;
         for (i, a) in ANGLES_DEG.iter().enumerate() {
             let closes = rates[i].is_some_and(|rate| {
                 let closing = -speed * a.to_radians().cos() - rate;
@@ -166,11 +169,17 @@ impl Approach {
             self.closing_for[i] = if closes { self.closing_for[i] + 1 } else { 0 };
             if self.closing_for[i] >= self.config.periods {
                 self.until = now + self.config.hold;
+                self.seen = true;
             }
         }
         let yielding = now < self.until;
         self.yields += yielding as u64;
         yielding
+    }
+
+    /// Whether the last update saw an echo closing in (rather than only holding the yield).
+    pub fn seen(&self) -> bool {
+        self.seen
     }
 }
 
@@ -245,8 +254,10 @@ mod tests {
         for k in 1..=3 {
             s[1] = 0.6 - 0.02 * k as f64;
             assert_eq!(a.update(&s, 0.0, 0.0, 0.1, 0.1 * k as f64), k == 3, "seen {k} periods in a row");
+            assert_eq!(a.seen(), k == 3);
         }
         assert!(a.update(&s, 0.0, 0.0, 0.1, 0.4), "still within the hold");
+        assert!(!a.seen(), "held, not seen: the reading stopped closing");
         assert!(!a.update(&s, 0.0, 0.0, 0.1, 1.4), "the hold is over");
         // A reading that jumps (an obstacle entering the cone) is no mover.
         let mut a = Approach::new(ApproachConfig::default());

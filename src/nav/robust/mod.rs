@@ -5,6 +5,8 @@
 //!   and the way to the target through it; the controller steers for a point on that way;
 //! - [`stall`]: leaving places where the robot makes no headway;
 //! - [`approach`]: yielding to echoes that close in (movers);
+//! - [`retreat`]: backing out of a mover's way along the trail just driven, when it keeps
+//!   closing in on the standing robot;
 //! - [`pursuit`]: driving along the route by pure pursuit where Table I's avoidance would
 //!   turn away from it;
 //! - [`guard`]: moving only where the sonars vouch for the way (no blind backing up, no
@@ -20,6 +22,7 @@ pub mod approach;
 pub mod dropout;
 pub mod guard;
 pub mod pursuit;
+pub mod retreat;
 pub mod route;
 pub mod stall;
 
@@ -29,6 +32,7 @@ use self::approach::{Approach, ApproachConfig};
 use self::dropout::{Dropout, DropoutConfig};
 use self::guard::GuardConfig;
 use self::pursuit::PursuitConfig;
+use self::retreat::{Retreat, RetreatConfig};
 use self::route::{Route, RouteConfig};
 use self::stall::{Escape, Stall, StallConfig};
 use super::channels;
@@ -64,6 +68,8 @@ pub struct RobustConfig {
     pub stall: Option<StallConfig>,
     /// Yielding to approaching echoes.
     pub approach: Option<ApproachConfig>,
+    /// Backing out of a mover's way (needs `approach`).
+    pub retreat: Option<RetreatConfig>,
     /// The paper's state memory (when there is no route).
     pub memory: Option<MemoryConfig>,
     /// Moving only where the sonars vouch for the way.
@@ -82,6 +88,7 @@ impl Default for RobustConfig {
             pursuit: Some(PursuitConfig::default()),
             stall: Some(StallConfig::default()),
             approach: Some(ApproachConfig::default()),
+            retreat: Some(RetreatConfig::default()),
             memory: None,
             guard: Some(GuardConfig::default()),
             dropout: Some(DropoutConfig::default()),
@@ -91,8 +98,8 @@ impl Default for RobustConfig {
 
 impl RobustConfig {
     /// The strategies by name, as the ablation switches them off.
-    pub const STRATEGIES: [&'static str; 7] =
-        ["route", "pursuit", "stall", "approach", "guard", "dropout", "memory"];
+    pub const STRATEGIES: [&'static str; 8] =
+        ["route", "pursuit", "stall", "approach", "retreat", "guard", "dropout", "memory"];
 
     /// These settings with one strategy switched off (or on, for `memory`).
     pub fn without(mut self, strategy: &str) -> Option<Self> {
@@ -101,6 +108,7 @@ impl RobustConfig {
             "pursuit" => self.pursuit = None,
             "stall" => self.stall = None,
             "approach" => self.approach = None,
+            "retreat" => self.retreat = None,
             "guard" => self.guard = None,
             "dropout" => self.dropout = None,
             "memory" => self.memory = self.memory.is_none().then(MemoryConfig::default),
@@ -119,6 +127,7 @@ pub struct RobustNavigator {
     route: Option<Route>,
     stall: Option<Stall>,
     approach: Option<Approach>,
+    retreat: Option<Retreat>,
     memory: Option<StateMemory>,
     /// Built at the first period, from the sensors' stated missed-echo rate.
     dropout: Option<Dropout>,
@@ -139,6 +148,7 @@ impl RobustNavigator {
             route: config.route.map(Route::new),
             stall: config.stall.map(Stall::new),
             approach: None,
+            retreat: config.retreat.map(Retreat::new),
             memory: config.memory.map(StateMemory::new),
             dropout: None,
             sensors_known: false,
@@ -178,6 +188,9 @@ impl RobustNavigator {
         }
         if let Some(a) = &self.approach {
             out.push(("periods yielded", a.yields.to_string()));
+        }
+        if let Some(r) = &self.retreat {
+            out.push(("retreats", r.retreats.to_string()));
         }
         if let Some(d) = self.dropout.as_ref().filter(|d| d.periods() > 0) {
             out.push((
@@ -272,7 +285,12 @@ impl Plugin for RobustNavigator {
             .approach
             .as_mut()
             .is_some_and(|a| a.update(&s.sonar, s.odometry.speed(), turn_rate, dt, now));
-        if yielding {
+        let seen = self.approach.as_ref().is_some_and(Approach::seen);
+        let retreat = self.retreat.as_mut().and_then(|r| r.update(pose, s.odometry.speed(), seen, now));
+        if let Some(v) = retreat {
+            // Straight back along the trail: the sonars do not look behind, the trail vouches.
+            command = WheelCommand { left: -v, right: -v };
+        } else if yielding {
             // Stop, but keep turning as the controller asks.
             let mean = 0.5 * (command.left + command.right);
             (command.left, command.right) = (command.left - mean, command.right - mean);
@@ -282,7 +300,7 @@ impl Plugin for RobustNavigator {
         let t = &mut *ctx.telemetry;
         publish_io(t, &inputs, &accel);
         t.set(&channels::TARGET_BEARING_SENSED, s.target.bearing);
-        t.set(&channels::YIELDING, yielding as u8 as f64);
+        t.set(&channels::YIELDING, if retreat.is_some() { 2.0 } else { yielding as u8 as f64 });
         let escaping = match escape {
             Escape::None => 0.0,
             Escape::Turn(_) => 1.0,

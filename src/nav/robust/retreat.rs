@@ -1,0 +1,165 @@
+//! Retreat: backing out of a mover's way along the trail the robot has just driven.
+//!
+//! Why: [`super::approach`] stops the robot for an echo that closes in, which lets a mover pass
+//! in front, but a mover whose way runs through where the robot stands hits it all the same: in
+//! the crossing suite most contacts came while the robot stood yielding. When the approach is
+//! seen again although the robot stands (less than `standing` m/s), the robot's own motion
+//! explains none of the closing: the mover is coming at it. The robot then backs straight up at
+//! `speed` for `hold` s after each such sighting, at most `max_distance` m in one retreat. No
+//! sonar looks behind, so it backs up only where its disc has been: the point `check` m behind
+//! it must lie within `tolerance` m of the trail of its own dead-reckoned positions (the last
+//! `trail_length` m driven), which the robot's own body has swept free of static obstacles.
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use crate::nav::dead_reckoning::OdomPose;
+use crate::world::Point;
+
+/// Settings of the retreat strategy.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RetreatConfig {
+    /// The robot counts as standing below this speed, m/s.
+    pub standing: f64,
+    /// Backing-up speed, m/s.
+    pub speed: f64,
+    /// Keep backing up this long after the approach was last seen, s.
+    pub hold: f64,
+    /// Longest retreat, m.
+    pub max_distance: f64,
+    /// How far behind the robot the trail must vouch for the way, m.
+    pub check: f64,
+    /// How near the trail that point must be, m.
+    pub tolerance: f64,
+    /// How much of the trail is kept, m.
+    pub trail_length: f64,
+}
+
+impl Default for RetreatConfig {
+    fn default() -> Self {
+        RetreatConfig {
+            standing: 0.02,
+            speed: 0.1,
+            hold: 1.5,
+            max_distance: 1.5,
+            check: 0.1,
+            tolerance: 0.04,
+            trail_length: 4.0,
+        }
+    }
+}
+
+/// Trail points are kept this far apart, m.
+const TRAIL_STEP: f64 = 0.02;
+
+/// The retreat's state.
+#[derive(Clone, Debug)]
+pub struct Retreat {
+    config: RetreatConfig,
+    /// The robot's past positions, newest last, `TRAIL_STEP` apart.
+    trail: VecDeque<Point>,
+    /// Backing up until this time, s.
+    until: f64,
+    /// Where the current retreat began.
+    from: Option<Point>,
+    /// Retreats begun so far.
+    pub retreats: u64,
+}
+
+impl Retreat {
+    /// A retreat with no trail yet.
+    pub fn new(config: RetreatConfig) -> Self {
+        Retreat { config, trail: VecDeque::new(), until: f64::NEG_INFINITY, from: None, retreats: 0 }
+    }
+
+    /// Whether the trail vouches for `p`: some trail point within the tolerance.
+    fn on_trail(&self, p: Point) -> bool {
+        self.trail.iter().any(|q| q.distance(p) <= self.config.tolerance)
+    }
+
+    /// Takes the period's pose and speed (m/s) and whether the approach was seen this period;
+    /// returns the backing-up speed (m/s, positive) to drive at, if the robot should retreat.
+    pub fn update(&mut self, pose: OdomPose, speed: f64, approach_seen: bool, now: f64) -> Option<f64> {
+        let c = self.config;
+        let here = pose.position;
+        let backing = now < self.until;
+        // The trail grows only while driving forward: backing up retraces it.
+        if !backing && self.trail.back().is_none_or(|q| q.distance(here) >= TRAIL_STEP) {
+            self.trail.push_back(here);
+            while self.trail.len() as f64 * TRAIL_STEP > c.trail_length {
+                self.trail.pop_front();
+            }
+        }
+        if approach_seen && (backing || speed.abs() < c.standing) {
+            if !backing {
+                self.retreats += 1;
+                self.from = Some(here);
+            }
+            self.until = now + c.hold;
+        }
+        if now >= self.until {
+            self.from = None;
+            return None;
+        }
+        let far = self.from.is_some_and(|f| f.distance(here) >= c.max_distance);
+        let behind = pose.to_odom(Point::new(-c.check, 0.0));
+        if far || !self.on_trail(behind) {
+            self.until = f64::NEG_INFINITY;
+            self.from = None;
+            return None;
+        }
+        Some(c.speed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(x: f64) -> OdomPose {
+        OdomPose { position: Point::new(x, 0.0), heading: 0.0 }
+    }
+
+    #[test]
+    fn a_standing_robot_backs_up_along_its_trail_while_the_approach_lasts() {
+        let mut r = Retreat::new(RetreatConfig::default());
+        // Drive 2 m along +x at 0.1 m/s: no approach, no retreat.
+        for k in 0..200 {
+            assert_eq!(r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64), None);
+        }
+        // Seen while still driving: the stop is the approach's business, not a retreat.
+        assert_eq!(r.update(at(2.0), 0.1, true, 20.0), None);
+        // Seen again while standing: back up, and keep on for the hold after the last sighting.
+        assert_eq!(r.update(at(2.0), 0.0, true, 20.1), Some(0.1));
+        assert_eq!(r.retreats, 1);
+        assert_eq!(r.update(at(1.99), -0.1, false, 21.5), Some(0.1), "within the hold");
+        assert_eq!(r.update(at(1.98), -0.1, false, 21.7), None, "the hold is over");
+        // The longest retreat ends it, however long the approach lasts.
+        let mut x = 1.98;
+        let mut t = 22.0;
+        assert_eq!(r.update(at(x), 0.0, true, t), Some(0.1));
+        while r.update(at(x), -0.1, true, t).is_some() {
+            x -= 0.01;
+            t += 0.1;
+            assert!(x > 0.0, "never stopped");
+        }
+        assert!((1.98 - x - 1.5).abs() < 0.011, "backed {:.3} m", 1.98 - x);
+        assert_eq!(r.retreats, 2);
+    }
+
+    #[test]
+    fn no_retreat_where_the_robot_has_not_been() {
+        let mut r = Retreat::new(RetreatConfig::default());
+        // Just started: nothing behind is vouched for.
+        assert_eq!(r.update(at(0.0), 0.0, true, 0.0), None);
+        // Turned half round after driving: what lies behind now is the way ahead, never driven.
+        for k in 0..50 {
+            r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64);
+        }
+        let turned = OdomPose { position: Point::new(0.5, 0.0), heading: std::f64::consts::PI };
+        assert_eq!(r.update(turned, 0.0, true, 6.0), None);
+        assert_eq!(r.update(at(0.5), 0.0, true, 6.1), Some(0.1), "facing the way it came from");
+    }
+}
