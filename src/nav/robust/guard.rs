@@ -172,10 +172,11 @@ mod tests {
         let mut map = EchoMap::new(crate::nav::echo_map::EchoMapConfig::default());
         let full = WheelCommand { left: 0.15, right: 0.15 };
         assert_eq!(guard(full, &free, &map, pose, &c), full);
-        // The echo ahead, on the map: the same 0.275 m, to within half a 10 cm cell's diagonal.
+        // The echo ahead, on the map: the same 0.275 m, to within half a cell's diagonal.
         map.update(pose, &ahead, 0.0);
         let on_map = map_clearance(&map, pose, &ahead, 0.03);
-        assert!((on_map - 0.275).abs() <= 0.071, "{on_map}");
+        let half_diagonal = map.config().cell * std::f64::consts::FRAC_1_SQRT_2;
+        assert!((on_map - 0.275).abs() <= half_diagonal, "{on_map}");
         let capped = guard(full, &ahead, &map, pose, &c);
         assert!(capped.left < 0.15 && capped.left > 0.0 && capped.left == capped.right, "{capped:?}");
         let stopped = guard(WheelCommand { left: 0.1, right: 0.14 }, &front_side, &map, pose, &c);

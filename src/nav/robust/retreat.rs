@@ -42,8 +42,8 @@ impl Default for RetreatConfig {
         RetreatConfig {
             standing: 0.02,
             speed: 0.1,
-            hold: 1.5,
-            max_distance: 1.5,
+            hold: 3.0,
+            max_distance: 2.5,
             check: 0.1,
             tolerance: 0.04,
             trail_length: 4.0,
@@ -124,28 +124,28 @@ mod tests {
 
     #[test]
     fn a_standing_robot_backs_up_along_its_trail_while_the_approach_lasts() {
-        let mut r = Retreat::new(RetreatConfig::default());
-        // Drive 2 m along +x at 0.1 m/s: no approach, no retreat.
-        for k in 0..200 {
+        let c = RetreatConfig::default();
+        let mut r = Retreat::new(c);
+        // Drive 3.5 m along +x at 0.1 m/s: no approach, no retreat.
+        for k in 0..350 {
             assert_eq!(r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64), None);
         }
         // Seen while still driving: the stop is the approach's business, not a retreat.
-        assert_eq!(r.update(at(2.0), 0.1, true, 20.0), None);
+        assert_eq!(r.update(at(3.5), 0.1, true, 35.0), None);
         // Seen again while standing: back up, and keep on for the hold after the last sighting.
-        assert_eq!(r.update(at(2.0), 0.0, true, 20.1), Some(0.1));
+        assert_eq!(r.update(at(3.5), 0.0, true, 35.1), Some(c.speed));
         assert_eq!(r.retreats, 1);
-        assert_eq!(r.update(at(1.99), -0.1, false, 21.5), Some(0.1), "within the hold");
-        assert_eq!(r.update(at(1.98), -0.1, false, 21.7), None, "the hold is over");
+        assert_eq!(r.update(at(3.49), -0.1, false, 35.1 + c.hold - 0.1), Some(c.speed), "within the hold");
+        assert_eq!(r.update(at(3.48), -0.1, false, 35.1 + c.hold + 0.1), None, "the hold is over");
         // The longest retreat ends it, however long the approach lasts.
-        let mut x = 1.98;
-        let mut t = 22.0;
-        assert_eq!(r.update(at(x), 0.0, true, t), Some(0.1));
+        let (mut x, mut t) = (3.48, 40.0);
+        assert_eq!(r.update(at(x), 0.0, true, t), Some(c.speed));
         while r.update(at(x), -0.1, true, t).is_some() {
             x -= 0.01;
             t += 0.1;
             assert!(x > 0.0, "never stopped");
         }
-        assert!((1.98 - x - 1.5).abs() < 0.011, "backed {:.3} m", 1.98 - x);
+        assert!((3.48 - x - c.max_distance).abs() < 0.011, "backed {:.3} m", 3.48 - x);
         assert_eq!(r.retreats, 2);
     }
 
@@ -161,5 +161,12 @@ mod tests {
         let turned = OdomPose { position: Point::new(0.5, 0.0), heading: std::f64::consts::PI };
         assert_eq!(r.update(turned, 0.0, true, 6.0), None);
         assert_eq!(r.update(at(0.5), 0.0, true, 6.1), Some(0.1), "facing the way it came from");
+        // Backing up to the trail's first point: beyond it nothing is vouched for.
+        let mut x = 0.5;
+        while r.update(at(x), -0.1, true, 6.2 + (0.5 - x)).is_some() {
+            x -= 0.01;
+        }
+        // The trail begins at 0: the point 0.1 m behind stays within 4 cm of it down to 0.06.
+        assert!((x - 0.06).abs() < 0.011, "stopped at {x:.3}");
     }
 }
