@@ -7,8 +7,9 @@
 //! explains none of the closing: the mover is coming at it. The robot then backs straight up at
 //! `speed` for `hold` s after each such sighting, at most `max_distance` m in one retreat. No
 //! sonar looks behind, so it backs up only where its disc has been: the point `check` m behind
-//! it must lie within `tolerance` m of the trail of its own dead-reckoned positions (the last
-//! `trail_length` m driven), which the robot's own body has swept free of static obstacles.
+//! it must lie within `tolerance` m of the trail of its own dead-reckoned positions (kept at
+//! least 2 cm apart, `trail_length` / 2 cm of them: at least the last `trail_length` m driven),
+//! which the robot's own body has swept free of static obstacles.
 
 use std::collections::VecDeque;
 
@@ -33,7 +34,7 @@ pub struct RetreatConfig {
     pub check: f64,
     /// How near the trail that point must be, m.
     pub tolerance: f64,
-    /// How much of the trail is kept, m.
+    /// How much of the trail is kept at the least, m (as a count of points at the least spacing).
     pub trail_length: f64,
 }
 
