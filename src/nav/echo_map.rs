@@ -189,19 +189,29 @@ impl EchoMap {
 
     /// Takes one sweep of the nine sonars at `pose` (time `now`, s) into the map.
     pub fn update(&mut self, pose: OdomPose, sonar: &[f64; COUNT], now: f64) {
+        self.take(pose, sonar, now, false);
+    }
+
+    /// [`EchoMap::update`]; `exact`: every cell by the exact test (the reference the cheap
+    /// tests are checked against).
+    fn take(&mut self, pose: OdomPose, sonar: &[f64; COUNT], now: f64, exact: bool) {
         self.now = now;
         let half = (CONE_DEG / 2.0).to_radians();
-        let arc = half * self.config.arc_share;
+        let tan2 = half.tan().powi(2);
         let c = self.config.cell;
         for (a_deg, &d) in ANGLES_DEG.iter().zip(sonar) {
-            let axis = pose.heading + a_deg.to_radians();
-            let origin = pose.to_odom(Point::from_angle(a_deg.to_radians()) * RING_RADIUS);
-            let echo = (MIN_RANGE..MAX_RANGE).contains(&d);
-            let reach = if echo { d + c } else { self.config.carve_range.min(MAX_RANGE) };
+            let cone = Cone::of(pose, a_deg.to_radians(), d, &self.config);
+            let (ux, uy) = (cone.axis.cos(), cone.axis.sin());
+            // Squared radii bounding the echo's band and the carved part, widened by `SLACK`: a
+            // cell clearly inside or outside is decided on squares and products alone; only
+            // cells near a boundary (and the band's few) take the exact test's atan2 and hypot.
+            let band = (d - c * 0.75 - SLACK).max(0.0).powi(2)..=(d + c * 0.75 + SLACK).powi(2);
+            let carve = cone.carve_below.min(self.config.carve_range);
+            let (carve_in, carve_out) = ((carve - SLACK).max(0.0).powi(2), (carve + SLACK).powi(2));
             // The cone's bounding box, cell by cell.
             let corners = [0.0, -half, half, -half / 2.0, half / 2.0]
-                .map(|o| origin + Point::from_angle(axis + o) * reach);
-            let (mut lo, mut hi) = (origin, origin);
+                .map(|o| cone.origin + Point::from_angle(cone.axis + o) * cone.reach);
+            let (mut lo, mut hi) = (cone.origin, cone.origin);
             for p in corners {
                 (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(p.x), lo.y.min(p.y), hi.x.max(p.x), hi.y.max(p.y));
             }
@@ -210,20 +220,30 @@ impl EchoMap {
                 let mut x = lo.x.div_euclid(c) * c + c / 2.0;
                 while x <= hi.x {
                     let p = Point::new(x, y);
-                    let v = p - origin;
-                    let r = v.norm();
-                    let off = wrap_angle(v.angle() - axis).abs();
-                    if let Some(k) = self.index(p) {
-                        // A cell holds the echo if any of it is on the marked arc: near the
-                        // sensor a cell spans more angle than the arc, and its centre may not.
-                        if echo && (r - d).abs() <= c * 0.75 && off <= arc + (0.5 * c / r.max(c)).atan() {
-                            self.add(k, self.config.hit);
-                        } else if off <= half
-                            && r < if echo { d - c * 0.75 } else { reach }
-                            && r <= self.config.carve_range
-                        {
-                            // Shown free: nothing in the cone is nearer than the reading.
-                            self.add(k, -self.config.miss);
+                    let (vx, vy) = (p.x - cone.origin.x, p.y - cone.origin.y);
+                    let r2 = vx * vx + vy * vy;
+                    let (along, across) = (vx * ux + vy * uy, vy * ux - vx * uy);
+                    let evidence = if exact || (cone.echo && band.contains(&r2)) {
+                        cone.evidence(p, c)
+                    } else if r2 < carve_in
+                        && along > 0.0
+                        && across * across < tan2 * along * along * (1.0 - SLACK)
+                    {
+                        Some(Evidence::Free)
+                    } else if r2 <= carve_out
+                        && along > -SLACK
+                        && across * across <= tan2 * along * along * (1.0 + SLACK) + SLACK
+                    {
+                        cone.evidence(p, c)
+                    } else {
+                        None
+                    };
+                    if let Some(e) = evidence
+                        && let Some(k) = self.index(p)
+                    {
+                        match e {
+                            Evidence::Echo => self.add(k, self.config.hit),
+                            Evidence::Free => self.add(k, -self.config.miss),
                         }
                     }
                     x += c;
@@ -264,6 +284,69 @@ impl EchoMap {
     }
 }
 
+/// Relative and absolute slack of the cheap tests in [`EchoMap::update`], far above their
+/// rounding error.
+const SLACK: f64 = 1e-9;
+
+/// What a sweep says of a cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Evidence {
+    /// The echo may have come from it.
+    Echo,
+    /// Nothing in the cone is nearer than the reading: shown free.
+    Free,
+}
+
+/// One sonar's cone in the odometry frame, for one reading.
+struct Cone {
+    origin: Point,
+    axis: f64,
+    /// The reading, m.
+    range: f64,
+    echo: bool,
+    /// How far the sweep reaches, m.
+    reach: f64,
+    /// Cells nearer than this are shown free, m (before the map's carve range).
+    carve_below: f64,
+    /// Half-width of the marked arc, rad.
+    arc: f64,
+    carve_range: f64,
+}
+
+impl Cone {
+    fn of(pose: OdomPose, angle: f64, d: f64, config: &EchoMapConfig) -> Self {
+        let c = config.cell;
+        let echo = (MIN_RANGE..MAX_RANGE).contains(&d);
+        let reach = if echo { d + c } else { config.carve_range.min(MAX_RANGE) };
+        Cone {
+            origin: pose.to_odom(Point::from_angle(angle) * RING_RADIUS),
+            axis: pose.heading + angle,
+            range: d,
+            echo,
+            reach,
+            carve_below: if echo { d - c * 0.75 } else { reach },
+            arc: (CONE_DEG / 2.0).to_radians() * config.arc_share,
+            carve_range: config.carve_range,
+        }
+    }
+
+    /// The exact test of the cell centred at `p` (cells of `c` m).
+    fn evidence(&self, p: Point, c: f64) -> Option<Evidence> {
+        let v = p - self.origin;
+        let r = v.norm();
+        let off = wrap_angle(v.angle() - self.axis).abs();
+        // A cell holds the echo if any of it is on the marked arc: near the sensor a cell spans
+        // more angle than the arc, and its centre may not.
+        if self.echo && (r - self.range).abs() <= c * 0.75 && off <= self.arc + (0.5 * c / r.max(c)).atan() {
+            Some(Evidence::Echo)
+        } else if off <= (CONE_DEG / 2.0).to_radians() && r < self.carve_below && r <= self.carve_range {
+            Some(Evidence::Free)
+        } else {
+            None
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -297,6 +380,38 @@ mod tests {
         // Forgotten after five minutes without evidence.
         m.update(OdomPose { heading: std::f64::consts::PI, ..pose }, &sweep(MAX_RANGE), 320.0);
         assert!(!m.occupied(Point::new(1.1, 0.0)), "forgotten");
+    }
+
+    #[test]
+    fn the_cheap_cell_tests_decide_as_the_exact_cone_geometry_does() {
+        // Random poses and readings (echoes, none, and readings near the cell size) over many
+        // sweeps: the map built with the cheap tests is the exact one, bit for bit.
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (mut fast, mut exact) =
+            (EchoMap::new(EchoMapConfig::default()), EchoMap::new(EchoMapConfig::default()));
+        for t in 0..400 {
+            let pose = OdomPose {
+                position: Point::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0)),
+                heading: rng.random_range(-4.0..4.0),
+            };
+            let mut s = [MAX_RANGE; COUNT];
+            for d in &mut s {
+                *d = match rng.random_range(0.0..1.0) {
+                    u if u < 0.2 => MAX_RANGE,
+                    u if u < 0.3 => rng.random_range(MIN_RANGE..0.12),
+                    _ => rng.random_range(MIN_RANGE..MAX_RANGE),
+                };
+            }
+            fast.take(pose, &s, 0.1 * t as f64, false);
+            exact.take(pose, &s, 0.1 * t as f64, true);
+        }
+        assert!(fast.evidence.iter().zip(&exact.evidence).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_eq!(
+            fast.stamp.iter().map(|s| s.to_bits()).collect::<Vec<_>>(),
+            exact.stamp.iter().map(|s| s.to_bits()).collect::<Vec<_>>()
+        );
+        assert!(fast.touched.len() > 1000, "the sweeps marked echoes: {}", fast.touched.len());
     }
 
     #[test]
