@@ -123,7 +123,7 @@ pub const REGISTRY: &[Entry] = &[
     },
     Entry {
         name: "robust",
-        about: "the paper's controller with beyond-the-paper strategies (route, pursuit, stall, approach, retreat, guard, dropout)",
+        about: "the paper's controller with beyond-the-paper strategies (route, pursuit, stall, approach, retreat, graze, guard, dropout)",
         build: robust,
     },
     Entry {

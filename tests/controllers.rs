@@ -268,6 +268,37 @@ fn the_retreat_backs_the_robot_out_of_a_movers_way() {
     assert!(backed >= 0.3, "backed up {backed:.3} m in all");
 }
 
+#[test]
+fn the_graze_arc_takes_the_still_robot_out_of_a_passing_movers_way() {
+    // World 70 of `benches/suites/crossing.ron` (seed 1): the robot stands (the mover's echo
+    // closes the guard's strip) while the mover passes alongside a few cm off, closing too slowly
+    // for the approach strategy, and runs into it. Backing on an arc away from its side lets it
+    // pass. Measured on the simulated robot: while arcing it moves backwards and turns.
+    let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, 70).unwrap();
+    let without = Choice { without: vec!["graze".into()], ..Choice::named("robust") };
+    let (o, _, _) = drive_with(without, &world);
+    assert!(
+        o.contacts.iter().any(|c| matches!(c.with, ContactWith::Mover(_))),
+        "without the graze arc: {}",
+        o.summary()
+    );
+    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
+    let (mut backed, mut turned, mut last) = (0.0, 0.0, sim.robot());
+    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+        let now = sim.robot();
+        if sim.telemetry().get(&channels::YIELDING) == Some(3.0) {
+            backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
+            let d = now.heading - last.heading;
+            turned += d.sin().atan2(d.cos()).abs();
+        }
+        last = now;
+    }
+    let o = sim.outcome().unwrap();
+    assert!(o.reached && o.collisions == 0, "{}", o.summary());
+    assert!(backed >= 0.1 && turned >= 0.3, "backed up {backed:.3} m, turned {turned:.3} rad on arcs");
+}
+
 /// Whether two paths are the same, bit for bit.
 fn same_path(a: &[Point], b: &[Point]) -> bool {
     a.len() == b.len()

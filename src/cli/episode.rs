@@ -20,7 +20,7 @@ pub struct NavArgs {
     #[arg(long, value_name = "FILE.ron")]
     pub controller_config: Option<PathBuf>,
     /// Switch one of the robust navigator's strategies off (route, pursuit, stall, approach, retreat,
-    /// guard, dropout), or the paper's state memory on (memory); repeatable.
+    /// graze, guard, dropout), or the paper's state memory on (memory); repeatable.
     #[arg(long, value_name = "STRATEGY", value_parser = neurofuzzy_nav::nav::RobustConfig::STRATEGIES)]
     pub without: Vec<String>,
     #[command(flatten)]

@@ -42,8 +42,8 @@ pub const TARGET_BEARING_SENSED: Channel =
     Channel { name: "route/target_bearing", label: "target bearing", unit: "rad", color: RED };
 /// The robust navigator's stall escape: 0 none, 1 turning, 2 driving on.
 pub const ESCAPE: Channel = Channel { name: "route/escape", label: "escape", unit: "", color: PURPLE };
-/// Whether the robust navigator yields to an approaching echo (1), backs out of its way (2), or
-/// neither (0).
+/// Whether the robust navigator yields to an approaching echo (1), backs out of its way (2),
+/// backs on an arc away from a grazing echo (3), or none of these (0).
 pub const YIELDING: Channel = Channel { name: "route/yielding", label: "yielding", unit: "", color: ORANGE };
 
 /// The firing strength q_k of every rule, in rule-base order (an array).

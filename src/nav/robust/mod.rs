@@ -7,6 +7,8 @@
 //! - [`approach`]: yielding to echoes that close in (movers);
 //! - [`retreat`]: backing out of a mover's way along the trail just driven, when it keeps
 //!   closing in on the standing robot;
+//! - [`graze`]: backing away on an arc from a mover closing in on the still robot from the
+//!   side, where the trail and the map vouch for the way;
 //! - [`pursuit`]: driving along the route by pure pursuit where Table I's avoidance would
 //!   turn away from it;
 //! - [`guard`]: moving only where the sonars vouch for the way (no blind backing up, no
@@ -20,6 +22,7 @@
 
 pub mod approach;
 pub mod dropout;
+pub mod graze;
 pub mod guard;
 pub mod pursuit;
 pub mod retreat;
@@ -30,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use self::approach::{Approach, ApproachConfig};
 use self::dropout::{Dropout, DropoutConfig};
+use self::graze::{Graze, GrazeConfig};
 use self::guard::GuardConfig;
 use self::pursuit::PursuitConfig;
 use self::retreat::{Retreat, RetreatConfig};
@@ -70,6 +74,8 @@ pub struct RobustConfig {
     pub approach: Option<ApproachConfig>,
     /// Backing out of a mover's way (needs `approach`).
     pub retreat: Option<RetreatConfig>,
+    /// Backing away on an arc from a mover grazing the still robot (needs `retreat`'s trail).
+    pub graze: Option<GrazeConfig>,
     /// The paper's state memory (when there is no route).
     pub memory: Option<MemoryConfig>,
     /// Moving only where the sonars vouch for the way.
@@ -89,6 +95,7 @@ impl Default for RobustConfig {
             stall: Some(StallConfig::default()),
             approach: Some(ApproachConfig::default()),
             retreat: Some(RetreatConfig::default()),
+            graze: Some(GrazeConfig::default()),
             memory: None,
             guard: Some(GuardConfig::default()),
             dropout: Some(DropoutConfig::default()),
@@ -98,8 +105,8 @@ impl Default for RobustConfig {
 
 impl RobustConfig {
     /// The strategies by name, as the ablation switches them off.
-    pub const STRATEGIES: [&'static str; 8] =
-        ["route", "pursuit", "stall", "approach", "retreat", "guard", "dropout", "memory"];
+    pub const STRATEGIES: [&'static str; 9] =
+        ["route", "pursuit", "stall", "approach", "retreat", "graze", "guard", "dropout", "memory"];
 
     /// These settings with one strategy switched off (or on, for `memory`).
     pub fn without(mut self, strategy: &str) -> Option<Self> {
@@ -109,6 +116,7 @@ impl RobustConfig {
             "stall" => self.stall = None,
             "approach" => self.approach = None,
             "retreat" => self.retreat = None,
+            "graze" => self.graze = None,
             "guard" => self.guard = None,
             "dropout" => self.dropout = None,
             "memory" => self.memory = self.memory.is_none().then(MemoryConfig::default),
@@ -128,6 +136,8 @@ pub struct RobustNavigator {
     stall: Option<Stall>,
     approach: Option<Approach>,
     retreat: Option<Retreat>,
+    /// Built at the first period, from the sonar's stated range noise.
+    graze: Option<Graze>,
     memory: Option<StateMemory>,
     /// Built at the first period, from the sensors' stated missed-echo rate.
     dropout: Option<Dropout>,
@@ -149,6 +159,7 @@ impl RobustNavigator {
             stall: config.stall.map(Stall::new),
             approach: None,
             retreat: config.retreat.map(Retreat::new),
+            graze: None,
             memory: config.memory.map(StateMemory::new),
             dropout: None,
             sensors_known: false,
@@ -192,6 +203,9 @@ impl RobustNavigator {
         if let Some(r) = &self.retreat {
             out.push(("retreats", r.retreats.to_string()));
         }
+        if let Some(g) = &self.graze {
+            out.push(("arcs away from grazes", g.arcs.to_string()));
+        }
         if let Some(d) = self.dropout.as_ref().filter(|d| d.periods() > 0) {
             out.push((
                 "missed echoes bridged",
@@ -211,6 +225,7 @@ impl Plugin for RobustNavigator {
                 .config
                 .approach
                 .map(|c| Approach::with_window(c, c.window_for(sonar.sigma_m, sonar.range_fraction, dt)));
+            self.graze = self.config.graze.map(|c| Graze::new(c, sonar.sigma_m, sonar.range_fraction));
             self.dropout = self.config.dropout.map(|c| {
                 Dropout::new(c.periods(c.missed_echo_probability.unwrap_or(sonar.missed_echo_probability)))
             });
@@ -287,9 +302,17 @@ impl Plugin for RobustNavigator {
             .is_some_and(|a| a.update(&s.sonar, s.odometry.speed(), turn_rate, dt, now));
         let seen = self.approach.as_ref().is_some_and(Approach::seen);
         let retreat = self.retreat.as_mut().and_then(|r| r.update(pose, s.odometry.speed(), seen, now));
+        let arc = match (&mut self.graze, &self.retreat) {
+            (Some(g), Some(r)) if retreat.is_none() => {
+                g.update(&s.sonar, pose, dt, now, &self.map, |p, tol| r.passes_near(p, tol))
+            }
+            _ => None,
+        };
         if let Some(v) = retreat {
             // Straight back along the trail: the sonars do not look behind, the trail vouches.
             command = WheelCommand { left: -v, right: -v };
+        } else if let Some(arc) = arc {
+            command = arc;
         } else if yielding {
             // Stop, but keep turning as the controller asks.
             let mean = 0.5 * (command.left + command.right);
@@ -300,7 +323,12 @@ impl Plugin for RobustNavigator {
         let t = &mut *ctx.telemetry;
         publish_io(t, &inputs, &accel);
         t.set(&channels::TARGET_BEARING_SENSED, s.target.bearing);
-        t.set(&channels::YIELDING, if retreat.is_some() { 2.0 } else { yielding as u8 as f64 });
+        let giving_way = match (retreat, arc) {
+            (Some(_), _) => 2.0,
+            (None, Some(_)) => 3.0,
+            (None, None) => yielding as u8 as f64,
+        };
+        t.set(&channels::YIELDING, giving_way);
         let escaping = match escape {
             Escape::None => 0.0,
             Escape::Turn(_) => 1.0,

@@ -77,7 +77,12 @@ impl Retreat {
 
     /// Whether the trail vouches for `p`: some trail point within the tolerance.
     fn on_trail(&self, p: Point) -> bool {
-        self.trail.iter().any(|q| q.distance(p) <= self.config.tolerance)
+        self.passes_near(p, self.config.tolerance)
+    }
+
+    /// Whether the trail driven passes within `tolerance` m of `p`.
+    pub fn passes_near(&self, p: Point, tolerance: f64) -> bool {
+        self.trail.iter().any(|q| q.distance(p) <= tolerance)
     }
 
     /// Takes the period's pose and speed (m/s) and whether the approach was seen this period;

@@ -1,0 +1,336 @@
+//! Graze: backing away on an arc from a mover that closes in on a still robot from the side.
+//!
+//! Why: most of the crossing suite's remaining contacts came while the robot stood still and a
+//! mover passed alongside, 4–10 cm off and closing slowly (under [`super::approach`]'s
+//! `min_closing`, or beyond its horizon), while the mover's own echo kept the guard's strip
+//! closed. Backing straight up (what [`super::retreat`] does) does not widen a gap at the side.
+//! When the robot has stood still for `window` s (over every period of it, within
+//! `still_distance` m of where it stands and `still_turn` rad of its heading) and a reading under
+//! `near` m fell over that time by more than `drop` m, three standard errors of the difference
+//! of two readings at that range (the sonar's stated noise; none for exact sensors) and the
+//! robot's own displacement, something is taken to close in. "Still" allows the slow turning
+//! the controller keeps up while the guard holds the robot (most grazes came then; with
+//! 0.005 rad and 2 mm the strategy gained nothing), so a cone sweeping over a still obstacle
+//! fires it too in static worlds; the way check below keeps those arcs harmless. The robot
+//! then backs//! at `speed` m/s on an arc that swings its rear away from the echo's side (`turn_rate` rad/s)
+//! for `hold` s. No sonar looks behind, so every period the pose `look` s ahead on the arc must
+//! lie within `tolerance` m of the trail the robot has driven (its disc swept that free), and
+//! bring the disc no nearer to any obstacle of the echo map within `margin` m of it.
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use crate::nav::dead_reckoning::OdomPose;
+use crate::nav::echo_map::EchoMap;
+use crate::robot::ROBOT_RADIUS;
+use crate::robot::WHEEL_BASE;
+use crate::robot::io::WheelCommand;
+use crate::robot::sonar::{ANGLES_DEG, COUNT};
+use crate::world::{Point, wrap_angle};
+
+/// Settings of the graze strategy.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GrazeConfig {
+    /// Only readings nearer than this count, m.
+    pub near: f64,
+    /// How long the robot must have stood still, and the reading fallen, s.
+    pub window: f64,
+    /// Still: moved less than this over the window, m.
+    pub still_distance: f64,
+    /// Still: turned less than this over the window, rad.
+    pub still_turn: f64,
+    /// Fall of the reading beyond noise and own motion that counts as closing in, m.
+    pub drop: f64,
+    /// Backing speed, m/s.
+    pub speed: f64,
+    /// Turn rate of the arc, rad/s.
+    pub turn_rate: f64,
+    /// How long one arc lasts, s.
+    pub hold: f64,
+    /// How far ahead on the arc the way is checked, s.
+    pub look: f64,
+    /// How near the trail the pose ahead must be, m.
+    pub tolerance: f64,
+    /// Obstacles of the echo map this near the disc ahead must not come nearer, m.
+    pub margin: f64,
+}
+
+impl Default for GrazeConfig {
+    fn default() -> Self {
+        GrazeConfig {
+            near: 0.12,
+            window: 0.5,
+            still_distance: 0.01,
+            still_turn: 0.05,
+            drop: 0.003,
+            speed: 0.08,
+            turn_rate: 0.4,
+            hold: 2.0,
+            look: 0.5,
+            tolerance: 0.08,
+            margin: 0.05,
+        }
+    }
+}
+
+/// The graze strategy's state.
+#[derive(Clone, Debug)]
+pub struct Graze {
+    config: GrazeConfig,
+    /// Range noise stated by the sonar's datasheet: σ = `sigma` + `fraction` × range.
+    sigma: f64,
+    fraction: f64,
+    /// The last readings and poses, newest last, one per period over the window.
+    history: VecDeque<([f64; COUNT], OdomPose)>,
+    /// Backing on the arc until this time, s, turning at this rate (sign: the side).
+    until: f64,
+    turn: f64,
+    /// Arcs begun so far.
+    pub arcs: u64,
+}
+
+impl Graze {
+    /// A graze detector for sonars of the stated range noise (0 and 0 for exact sensors).
+    pub fn new(config: GrazeConfig, sigma: f64, fraction: f64) -> Self {
+        Graze {
+            config,
+            sigma,
+            fraction,
+            history: VecDeque::new(),
+            until: f64::NEG_INFINITY,
+            turn: 0.0,
+            arcs: 0,
+        }
+    }
+
+    /// The side (+1 left, −1 right) of the reading that closed in on the still robot, if one did.
+    fn closing_side(&self, sonar: &[f64; COUNT], pose: OdomPose, periods: usize) -> Option<f64> {
+        let c = &self.config;
+        if self.history.len() < periods {
+            return None;
+        }
+        let (then, from) = self.history[self.history.len() - periods];
+        let moved = from.position.distance(pose.position);
+        // Still over every period of the window, not only at its ends (a robot turning to and
+        // fro comes back to the same heading with every cone swept meanwhile).
+        let still = self.history.iter().rev().take(periods).all(|(_, p)| {
+            p.position.distance(pose.position) < c.still_distance
+                && wrap_angle(pose.heading - p.heading).abs() < c.still_turn
+        });
+        if !still {
+            return None;
+        }
+        let mut nearest: Option<(f64, usize)> = None;
+        for i in 0..COUNT {
+            let (d, before) = (sonar[i], then[i]);
+            let noise = 3.0 * (self.sigma + self.fraction * d) * std::f64::consts::SQRT_2;
+            if d < c.near && before - d > c.drop + noise + moved && nearest.is_none_or(|(n, _)| d < n) {
+                nearest = Some((d, i));
+            }
+        }
+        let (_, i) = nearest?;
+        // Straight ahead: the side whose nearest reading is nearer.
+        let side = if ANGLES_DEG[i] != 0.0 {
+            ANGLES_DEG[i].signum()
+        } else {
+            let left = sonar[COUNT / 2 + 1..].iter().cloned().fold(f64::INFINITY, f64::min);
+            let right = sonar[..COUNT / 2].iter().cloned().fold(f64::INFINITY, f64::min);
+            if left <= right { 1.0 } else { -1.0 }
+        };
+        Some(side)
+    }
+
+    /// The pose `t` s along the arc from `pose` (backing at `speed`, turning at `turn`).
+    fn along_arc(&self, pose: OdomPose, t: f64) -> OdomPose {
+        let (v, w) = (-self.config.speed, self.turn);
+        let heading = pose.heading + w * t;
+        let position = if w.abs() < 1e-12 {
+            pose.position + Point::from_angle(pose.heading) * (v * t)
+        } else {
+            let r = v / w;
+            pose.position
+                + Point::new(heading.sin() - pose.heading.sin(), pose.heading.cos() - heading.cos()) * r
+        };
+        OdomPose { position, heading }
+    }
+
+    /// Whether the way `look` s ahead on the arc is vouched for: near the trail (`on_trail`
+    /// with the tolerance) and no nearer to any obstacle of the map.
+    fn way_clear(&self, pose: OdomPose, map: &EchoMap, on_trail: impl Fn(Point, f64) -> bool) -> bool {
+        let c = &self.config;
+        let ahead = self.along_arc(pose, c.look).position;
+        on_trail(ahead, c.tolerance)
+            && map
+                .obstacles_near(ahead, ROBOT_RADIUS + c.margin)
+                .all(|q| q.distance(ahead) >= q.distance(pose.position))
+    }
+
+    /// Takes the period's readings and pose; returns the command to back on the arc with, if
+    /// the robot should. `on_trail(p, tolerance)` tells whether the trail driven passes within
+    /// `tolerance` m of `p`.
+    pub fn update(
+        &mut self,
+        sonar: &[f64; COUNT],
+        pose: OdomPose,
+        dt: f64,
+        now: f64,
+        map: &EchoMap,
+        on_trail: impl Fn(Point, f64) -> bool,
+    ) -> Option<WheelCommand> {
+        let c = self.config;
+        let periods = ((c.window / dt).round() as usize).max(1);
+        let arcing = now < self.until;
+        if !arcing && let Some(side) = self.closing_side(sonar, pose, periods) {
+            // Turning towards the echo's side swings the rear away from it.
+            self.turn = side * c.turn_rate;
+            if self.way_clear(pose, map, &on_trail) {
+                self.until = now + c.hold;
+                self.arcs += 1;
+            }
+        }
+        self.history.push_back((*sonar, pose));
+        while self.history.len() > periods {
+            self.history.pop_front();
+        }
+        if now >= self.until {
+            return None;
+        }
+        if !self.way_clear(pose, map, &on_trail) {
+            self.until = f64::NEG_INFINITY;
+            return None;
+        }
+        let (v, w) = (-c.speed, self.turn);
+        Some(WheelCommand { left: v - 0.5 * w * WHEEL_BASE, right: v + 0.5 * w * WHEEL_BASE })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nav::echo_map::EchoMapConfig;
+
+    const DT: f64 = 0.1;
+
+    fn at(x: f64, heading: f64) -> OdomPose {
+        OdomPose { position: Point::new(x, 0.0), heading }
+    }
+
+    /// Readings of a ring with nothing near but `d` on sonar `i`.
+    fn ring(i: usize, d: f64) -> [f64; COUNT] {
+        let mut s = [1.0; COUNT];
+        s[i] = d;
+        s
+    }
+
+    /// A trail along the x axis from −2 m to 0.
+    fn trail(p: Point, tolerance: f64) -> bool {
+        (-2.0..=0.0).contains(&p.x) && p.y.abs() <= tolerance || p.distance(Point::new(0.0, 0.0)) <= tolerance
+    }
+
+    /// Runs `periods` periods at `pose`, the reading on sonar `i` falling by `fall` m per period
+    /// from 0.11 m; returns the last command.
+    fn stand(
+        g: &mut Graze,
+        map: &EchoMap,
+        i: usize,
+        fall: f64,
+        periods: usize,
+        t0: f64,
+    ) -> Option<WheelCommand> {
+        let mut out = None;
+        for k in 0..periods {
+            out =
+                g.update(&ring(i, 0.11 - fall * k as f64), at(0.0, 0.0), DT, t0 + DT * k as f64, map, trail);
+        }
+        out
+    }
+
+    #[test]
+    fn a_reading_closing_on_the_still_robot_starts_an_arc_swinging_the_rear_away() {
+        let map = EchoMap::new(EchoMapConfig::default());
+        let c = GrazeConfig::default();
+        // Sonar 7 (+60°, the left) falls 1 mm per period: 5 mm over the 0.5 s window.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        let cmd = stand(&mut g, &map, 7, 0.001, 6, 0.0).expect("no arc");
+        assert_eq!(g.arcs, 1);
+        // Backing, turning counter-clockwise: the rear (and the centre) go right, away from the echo.
+        assert!(cmd.left < 0.0 && cmd.right < 0.0 && cmd.right > cmd.left, "{cmd:?}");
+        let v = 0.5 * (cmd.left + cmd.right);
+        let w = (cmd.right - cmd.left) / WHEEL_BASE;
+        assert!((v + c.speed).abs() < 1e-12 && (w - c.turn_rate).abs() < 1e-12);
+        let later = g.along_arc(at(0.0, 0.0), 1.0);
+        assert!(later.position.x < 0.0 && later.position.y < 0.0, "{later:?}");
+        // An echo on the right (sonar 1, −60°) turns the other way.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        let cmd = stand(&mut g, &map, 1, 0.001, 6, 0.0).expect("no arc");
+        assert!(cmd.left > cmd.right, "{cmd:?}");
+    }
+
+    #[test]
+    fn no_arc_for_a_steady_reading_a_moving_robot_noise_or_far_echoes() {
+        let map = EchoMap::new(EchoMapConfig::default());
+        let c = GrazeConfig::default();
+        // Steady, or falling by the drop's 3 mm only over the window: nothing.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        assert_eq!(stand(&mut g, &map, 7, 0.0, 20, 0.0), None);
+        assert_eq!(stand(&mut g, &map, 7, 0.0005, 6, 5.0), None);
+        // Beyond `near`: nothing.
+        let mut g = Graze::new(GrazeConfig { near: 0.05, ..c }, 0.0, 0.0);
+        assert_eq!(stand(&mut g, &map, 7, 0.001, 6, 0.0), None);
+        // Within the stated noise (σ = 2 cm: 3σ√2 = 8.5 cm): nothing, although 5 mm fell.
+        let mut g = Graze::new(c, 0.02, 0.0);
+        assert_eq!(stand(&mut g, &map, 7, 0.001, 6, 0.0), None);
+        // Turning to and fro: back at the same heading, but not still over the window.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        for k in 0..6 {
+            let heading = if k == 3 { 0.1 } else { 0.0 };
+            let s = ring(7, 0.11 - 0.001 * k as f64);
+            assert_eq!(g.update(&s, at(0.0, heading), DT, DT * k as f64, &map, trail), None);
+        }
+        // Creeping forward 2 mm per period: the robot's own motion explains the fall.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        for k in 0..6 {
+            let s = ring(7, 0.11 - 0.0015 * k as f64);
+            assert_eq!(g.update(&s, at(0.0015 * k as f64, 0.0), DT, DT * k as f64, &map, trail), None);
+        }
+    }
+
+    #[test]
+    fn the_arc_ends_after_its_hold_or_where_the_way_is_not_vouched_for() {
+        let c = GrazeConfig::default();
+        let empty = EchoMap::new(EchoMapConfig::default());
+        let mut g = Graze::new(c, 0.0, 0.0);
+        assert!(stand(&mut g, &empty, 7, 0.001, 6, 0.0).is_some());
+        let start = 0.5;
+        assert!(g.update(&ring(7, 0.2), at(-0.05, 0.2), DT, start + c.hold - 0.05, &empty, trail).is_some());
+        assert_eq!(g.update(&ring(7, 0.2), at(-0.05, 0.2), DT, start + c.hold + 0.05, &empty, trail), None);
+        // No trail behind (the robot has not been there): no arc at all.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        let mut none = None;
+        for k in 0..6 {
+            none = none.or(g.update(
+                &ring(7, 0.11 - 0.001 * k as f64),
+                at(0.0, 0.0),
+                DT,
+                DT * k as f64,
+                &empty,
+                |_, _| false,
+            ));
+        }
+        assert_eq!((none, g.arcs), (None, 0));
+        // An obstacle of the map behind on the arc's way, that the arc would come nearer to:
+        // no arc; the same obstacle ahead of the robot, which the arc leaves behind: the arc.
+        let mut behind = EchoMap::new(EchoMapConfig::default());
+        let mut g = Graze { turn: c.turn_rate, ..Graze::new(c, 0.0, 0.0) };
+        let ahead_of_arc = g.along_arc(at(0.0, 0.0), c.look).position;
+        behind.mark_obstacle(ahead_of_arc + Point::new(-(ROBOT_RADIUS + 0.02), 0.0), 0.03);
+        assert_eq!(stand(&mut g, &behind, 7, 0.001, 6, 0.0), None);
+        assert_eq!(g.arcs, 0);
+        let mut front = EchoMap::new(EchoMapConfig::default());
+        front.mark_obstacle(Point::new(0.1, 0.0), 0.03);
+        let mut g = Graze::new(c, 0.0, 0.0);
+        assert!(stand(&mut g, &front, 7, 0.001, 6, 0.0).is_some());
+    }
+}
