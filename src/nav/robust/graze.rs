@@ -4,18 +4,24 @@
 //! mover passed alongside, 4–10 cm off and closing slowly (under [`super::approach`]'s
 //! `min_closing`, or beyond its horizon), while the mover's own echo kept the guard's strip
 //! closed. Backing straight up (what [`super::retreat`] does) does not widen a gap at the side.
-//! When the robot has stood still for `window` s (over every period of it, within
+//!
+//! Trigger: the robot has stood still for `window` s (over every period of it, within
 //! `still_distance` m of where it stands and `still_turn` rad of its heading) and a reading under
 //! `near` m fell over that time by more than `drop` m, three standard errors of the difference
 //! of two readings at that range (the sonar's stated noise; none for exact sensors) and the
-//! robot's own displacement, something is taken to close in. "Still" allows the slow turning
-//! the controller keeps up while the guard holds the robot (most grazes came then; with
-//! 0.005 rad and 2 mm the strategy gained nothing), so a cone sweeping over a still obstacle
-//! fires it too in static worlds; the way check below keeps those arcs harmless. The robot
-//! then backs//! at `speed` m/s on an arc that swings its rear away from the echo's side (`turn_rate` rad/s)
-//! for `hold` s. No sonar looks behind, so every period the pose `look` s ahead on the arc must
-//! lie within `tolerance` m of the trail the robot has driven (its disc swept that free), and
-//! bring the disc no nearer to any obstacle of the echo map within `margin` m of it.
+//! robot's own displacement. "Still" is loose: the controller keeps turning slowly while the
+//! guard holds the robot, and with 0.005 rad and 2 mm the strategy gained nothing on the
+//! crossing suite. So a cone turning slowly over a still obstacle fires it in static worlds
+//! too: the way check keeps those arcs off every obstacle, but they lengthen paths (README,
+//! "The robust navigator"). Readings whose noise allowance exceeds `max_noise` m are not looked
+//! at: the typical profile's is at least 8.5 cm, more than any graze falls in 0.5 s, so with it
+//! the strategy is inert (it fired on noise, and an arc on a noisy map touched a maze wall).
+//!
+//! Motion: back at `speed` m/s on an arc that swings the rear away from the echo's side
+//! (`turn_rate` rad/s) for `hold` s. No sonar looks behind, so every period the pose `look` s
+//! ahead on the arc must lie within `tolerance` m of the trail the robot has driven (its disc
+//! swept that free), and bring the disc no nearer to any obstacle of the echo map within
+//! `margin` m of it; otherwise the arc ends (or does not begin).
 
 use std::collections::VecDeque;
 
@@ -23,10 +29,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
-use crate::robot::ROBOT_RADIUS;
-use crate::robot::WHEEL_BASE;
 use crate::robot::io::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, COUNT};
+use crate::robot::{ROBOT_RADIUS, WHEEL_BASE};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of the graze strategy.
@@ -43,6 +48,9 @@ pub struct GrazeConfig {
     pub still_turn: f64,
     /// Fall of the reading beyond noise and own motion that counts as closing in, m.
     pub drop: f64,
+    /// Readings noisier than this (three standard errors of a difference) cannot show a graze's
+    /// fall, and are not looked at, m.
+    pub max_noise: f64,
     /// Backing speed, m/s.
     pub speed: f64,
     /// Turn rate of the arc, rad/s.
@@ -65,6 +73,7 @@ impl Default for GrazeConfig {
             still_distance: 0.01,
             still_turn: 0.05,
             drop: 0.003,
+            max_noise: 0.05,
             speed: 0.08,
             turn_rate: 0.4,
             hold: 2.0,
@@ -126,7 +135,11 @@ impl Graze {
         for i in 0..COUNT {
             let (d, before) = (sonar[i], then[i]);
             let noise = 3.0 * (self.sigma + self.fraction * d) * std::f64::consts::SQRT_2;
-            if d < c.near && before - d > c.drop + noise + moved && nearest.is_none_or(|(n, _)| d < n) {
+            if d < c.near
+                && noise <= c.max_noise
+                && before - d > c.drop + noise + moved
+                && nearest.is_none_or(|(n, _)| d < n)
+            {
                 nearest = Some((d, i));
             }
         }
@@ -279,9 +292,14 @@ mod tests {
         // Beyond `near`: nothing.
         let mut g = Graze::new(GrazeConfig { near: 0.05, ..c }, 0.0, 0.0);
         assert_eq!(stand(&mut g, &map, 7, 0.001, 6, 0.0), None);
-        // Within the stated noise (σ = 2 cm: 3σ√2 = 8.5 cm): nothing, although 5 mm fell.
-        let mut g = Graze::new(c, 0.02, 0.0);
+        // Within the stated noise (σ = 1 mm: 3σ√2 = 4.2 mm): 5 mm is not enough, 10 mm is.
+        let mut g = Graze::new(c, 0.001, 0.0);
         assert_eq!(stand(&mut g, &map, 7, 0.001, 6, 0.0), None);
+        let mut g = Graze::new(c, 0.001, 0.0);
+        assert!(stand(&mut g, &map, 7, 0.002, 6, 0.0).is_some());
+        // Noisier than `max_noise` (σ = 2 cm: 8.5 cm): not looked at, however far it falls.
+        let mut g = Graze::new(c, 0.02, 0.0);
+        assert_eq!(stand(&mut g, &map, 7, 0.02, 6, 0.0), None);
         // Turning to and fro: back at the same heading, but not still over the window.
         let mut g = Graze::new(c, 0.0, 0.0);
         for k in 0..6 {

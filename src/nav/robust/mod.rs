@@ -204,7 +204,7 @@ impl RobustNavigator {
             out.push(("retreats", r.retreats.to_string()));
         }
         if let Some(g) = &self.graze {
-            out.push(("arcs away from grazes", g.arcs.to_string()));
+            out.push(("graze arcs", g.arcs.to_string()));
         }
         if let Some(d) = self.dropout.as_ref().filter(|d| d.periods() > 0) {
             out.push((
