@@ -239,32 +239,43 @@ fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
     assert!(o.reached && o.collisions == 0, "{}", o.summary());
 }
 
+/// Drives crossing world `index` (seed 1) twice: without `strategy`, asserting a mover hits the
+/// robot; then with every strategy, asserting it arrives untouched. Returns how far the simulated
+/// robot moved backwards (against its heading) and how much it turned while the navigator said
+/// it gave way as `giving_way` (the `YIELDING` channel's value), m and rad.
+fn gives_way_where_it_was_hit_without(strategy: &str, index: u32, giving_way: f64) -> (f64, f64) {
+    let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, index).unwrap();
+    let without = Choice { without: vec![strategy.into()], ..Choice::named("robust") };
+    let (o, _, _) = drive_with(without, &world);
+    assert!(
+        o.contacts.iter().any(|c| matches!(c.with, ContactWith::Mover(_))),
+        "without {strategy}: {}",
+        o.summary()
+    );
+    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
+    let (mut backed, mut turned, mut last) = (0.0, 0.0, sim.robot());
+    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+        let now = sim.robot();
+        if sim.telemetry().get(&channels::YIELDING) == Some(giving_way) {
+            backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
+            let d = now.heading - last.heading;
+            turned += d.sin().atan2(d.cos()).abs();
+        }
+        last = now;
+    }
+    let o = sim.outcome().unwrap();
+    assert!(o.reached && o.collisions == 0, "{}", o.summary());
+    (backed, turned)
+}
+
 #[test]
 fn the_retreat_backs_the_robot_out_of_a_movers_way() {
     // World 5 of `benches/suites/crossing.ron` (seed 1): a mover comes across the robot's way
     // from the front right. Standing to let it pass (the approach strategy alone) parks the
     // robot in its path and it is hit; backing up along the trail lets it pass. Measured on the
     // simulated robot: while retreating, it moves backwards (against its heading).
-    let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, 5).unwrap();
-    let without = Choice { without: vec!["retreat".into()], ..Choice::named("robust") };
-    let (o, _, _) = drive_with(without, &world);
-    assert!(
-        o.contacts.iter().any(|c| matches!(c.with, ContactWith::Mover(_))),
-        "without the retreat: {}",
-        o.summary()
-    );
-    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
-    let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
-    let (mut backed, mut last) = (0.0, sim.robot());
-    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
-        let now = sim.robot();
-        if sim.telemetry().get(&channels::YIELDING) == Some(2.0) {
-            backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
-        }
-        last = now;
-    }
-    let o = sim.outcome().unwrap();
-    assert!(o.reached && o.collisions == 0, "{}", o.summary());
+    let (backed, _) = gives_way_where_it_was_hit_without("retreat", 5, 2.0);
     assert!(backed >= 0.3, "backed up {backed:.3} m in all");
 }
 
@@ -274,28 +285,7 @@ fn the_graze_arc_takes_the_still_robot_out_of_a_passing_movers_way() {
     // closes the guard's strip) while the mover passes alongside a few cm off, closing too slowly
     // for the approach strategy, and runs into it. Backing on an arc away from its side lets it
     // pass. Measured on the simulated robot: while arcing it moves backwards and turns.
-    let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, 70).unwrap();
-    let without = Choice { without: vec!["graze".into()], ..Choice::named("robust") };
-    let (o, _, _) = drive_with(without, &world);
-    assert!(
-        o.contacts.iter().any(|c| matches!(c.with, ContactWith::Mover(_))),
-        "without the graze arc: {}",
-        o.summary()
-    );
-    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
-    let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
-    let (mut backed, mut turned, mut last) = (0.0, 0.0, sim.robot());
-    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
-        let now = sim.robot();
-        if sim.telemetry().get(&channels::YIELDING) == Some(3.0) {
-            backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
-            let d = now.heading - last.heading;
-            turned += d.sin().atan2(d.cos()).abs();
-        }
-        last = now;
-    }
-    let o = sim.outcome().unwrap();
-    assert!(o.reached && o.collisions == 0, "{}", o.summary());
+    let (backed, turned) = gives_way_where_it_was_hit_without("graze", 70, 3.0);
     assert!(backed >= 0.1 && turned >= 0.3, "backed up {backed:.3} m, turned {turned:.3} rad on arcs");
 }
 
