@@ -26,6 +26,22 @@ impl OdomPose {
     pub fn bearing_to(&self, p: Point) -> f64 {
         wrap_angle((p - self.position).angle() - self.heading)
     }
+
+    /// The pose after `dt` s at forward speed `v` (m/s) and turn rate `omega` (rad/s), exactly
+    /// along the arc they describe.
+    pub fn along_arc(&self, v: f64, omega: f64, dt: f64) -> OdomPose {
+        let turn = omega * dt;
+        let (dx, dy) = if turn.abs() < 1e-9 {
+            (v * dt, 0.0)
+        } else {
+            let r = v / omega;
+            (r * turn.sin(), r * (1.0 - turn.cos()))
+        };
+        OdomPose {
+            position: self.position + Point::new(dx, dy).rotated(self.heading),
+            heading: wrap_angle(self.heading + turn),
+        }
+    }
 }
 
 /// Integrates the odometer's wheel speeds into a pose.
@@ -48,18 +64,8 @@ impl DeadReckoning {
     /// Moves the pose on by `dt` s at the measured wheel speeds (exactly along the arc they
     /// describe).
     pub fn update(&mut self, odometry: Odometry, dt: f64) {
-        let v = odometry.speed();
         let omega = (odometry.right - odometry.left) / WHEEL_BASE;
-        let p = &mut self.pose;
-        let turn = omega * dt;
-        let (dx, dy) = if turn.abs() < 1e-9 {
-            (v * dt, 0.0)
-        } else {
-            let r = v / omega;
-            (r * turn.sin(), r * (1.0 - turn.cos()))
-        };
-        p.position = p.position + Point::new(dx, dy).rotated(p.heading);
-        p.heading = wrap_angle(p.heading + turn);
+        self.pose = self.pose.along_arc(odometry.speed(), omega, dt);
     }
 
     /// Where the target sensor's reading puts the target in the odometry frame.

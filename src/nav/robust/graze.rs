@@ -29,9 +29,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
+use crate::robot::ROBOT_RADIUS;
 use crate::robot::io::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, COUNT};
-use crate::robot::{ROBOT_RADIUS, WHEEL_BASE};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of the graze strategy.
@@ -124,7 +124,7 @@ impl Graze {
         let moved = from.position.distance(pose.position);
         // Still over every period of the window, not only at its ends (a robot turning to and
         // fro comes back to the same heading with every cone swept meanwhile).
-        let still = self.history.iter().rev().take(periods).all(|(_, p)| {
+        let still = self.history.iter().all(|(_, p)| {
             p.position.distance(pose.position) < c.still_distance
                 && wrap_angle(pose.heading - p.heading).abs() < c.still_turn
         });
@@ -157,16 +157,7 @@ impl Graze {
 
     /// The pose `t` s along the arc from `pose` (backing at `speed`, turning at `turn`).
     fn along_arc(&self, pose: OdomPose, t: f64) -> OdomPose {
-        let (v, w) = (-self.config.speed, self.turn);
-        let heading = pose.heading + w * t;
-        let position = if w.abs() < 1e-12 {
-            pose.position + Point::from_angle(pose.heading) * (v * t)
-        } else {
-            let r = v / w;
-            pose.position
-                + Point::new(heading.sin() - pose.heading.sin(), pose.heading.cos() - heading.cos()) * r
-        };
-        OdomPose { position, heading }
+        pose.along_arc(-self.config.speed, self.turn, t)
     }
 
     /// Whether the way `look` s ahead on the arc is vouched for: near the trail (`on_trail`
@@ -195,27 +186,27 @@ impl Graze {
         let c = self.config;
         let periods = ((c.window / dt).round() as usize).max(1);
         let arcing = now < self.until;
-        if !arcing && let Some(side) = self.closing_side(sonar, pose, periods) {
-            // Turning towards the echo's side swings the rear away from it.
-            self.turn = side * c.turn_rate;
-            if self.way_clear(pose, map, &on_trail) {
-                self.until = now + c.hold;
-                self.arcs += 1;
-            }
-        }
+        let side = if arcing { None } else { self.closing_side(sonar, pose, periods) };
         self.history.push_back((*sonar, pose));
         while self.history.len() > periods {
             self.history.pop_front();
         }
-        if now >= self.until {
+        if let Some(side) = side {
+            // Turning towards the echo's side swings the rear away from it.
+            self.turn = side * c.turn_rate;
+        } else if !arcing {
             return None;
         }
+        // The same check begins an arc and keeps it going.
         if !self.way_clear(pose, map, &on_trail) {
             self.until = f64::NEG_INFINITY;
             return None;
         }
-        let (v, w) = (-c.speed, self.turn);
-        Some(WheelCommand { left: v - 0.5 * w * WHEEL_BASE, right: v + 0.5 * w * WHEEL_BASE })
+        if side.is_some() {
+            self.until = now + c.hold;
+            self.arcs += 1;
+        }
+        Some(WheelCommand::from_motion(-c.speed, self.turn))
     }
 }
 
@@ -223,6 +214,7 @@ impl Graze {
 mod tests {
     use super::*;
     use crate::nav::echo_map::EchoMapConfig;
+    use crate::robot::WHEEL_BASE;
 
     const DT: f64 = 0.1;
 
