@@ -289,6 +289,17 @@ fn the_graze_arc_takes_the_still_robot_out_of_a_passing_movers_way() {
     assert!(backed >= 0.1 && turned >= 0.3, "backed up {backed:.3} m, turned {turned:.3} rad on arcs");
 }
 
+#[test]
+fn the_graze_arc_is_not_refused_for_the_passing_movers_own_echoes() {
+    // World 86 of `benches/suites/crossing.ron` (seed 1): when the mover closes in on the
+    // standing robot from the left, the echo map holds obstacle cells behind the robot on that
+    // side (most likely the mover's own earlier echoes: the map keeps them until a cone sees
+    // the cells free). Checking the arc's way against them refused it, and the mover hit the
+    // robot (once; three times without `graze`); the check now leaves the echo's side out.
+    let (backed, turned) = gives_way_where_it_was_hit_without("graze", 86, 3.0);
+    assert!(backed >= 0.1 && turned >= 0.3, "backed up {backed:.3} m, turned {turned:.3} rad on arcs");
+}
+
 /// Whether two paths are the same, bit for bit.
 fn same_path(a: &[Point], b: &[Point]) -> bool {
     a.len() == b.len()

@@ -21,7 +21,8 @@
 //! (`turn_rate` rad/s) for `hold` s. No sonar looks behind, so every period the pose `look` s
 //! ahead on the arc must lie within `tolerance` m of the trail the robot has driven (its disc
 //! swept that free), and bring the disc no nearer to any obstacle of the echo map within
-//! `margin` m of it; otherwise the arc ends (or does not begin).
+//! `margin` m of it on the side away from the echo (the echo's side holds the mover's own earlier
+//! echoes); otherwise the arc ends (or does not begin).
 
 use std::collections::VecDeque;
 
@@ -161,13 +162,20 @@ impl Graze {
     }
 
     /// Whether the way `look` s ahead on the arc is vouched for: near the trail (`on_trail`
-    /// with the tolerance) and no nearer to any obstacle of the map.
+    /// with the tolerance) and no nearer to any obstacle of the map on the side away from the
+    /// echo. Cells on the echo's side are left out: a mover passing from behind leaves its
+    /// echoes there (the map keeps them until a cone sees the cells free), and they refused most
+    /// arcs it needed; the trail check still holds there.
     fn way_clear(&self, pose: OdomPose, map: &EchoMap, on_trail: impl Fn(Point, f64) -> bool) -> bool {
         let c = &self.config;
         let ahead = self.along_arc(pose, c.look).position;
+        let (sin, cos) = pose.heading.sin_cos();
+        // Left of the robot is positive; the echo's side has the sign of the turn.
+        let lateral = |q: Point| -(q.x - pose.position.x) * sin + (q.y - pose.position.y) * cos;
         on_trail(ahead, c.tolerance)
             && map
                 .obstacles_near(ahead, ROBOT_RADIUS + c.margin)
+                .filter(|&q| lateral(q) * self.turn <= 0.0)
                 .all(|q| q.distance(ahead) >= q.distance(pose.position))
     }
 
@@ -338,6 +346,18 @@ mod tests {
         behind.mark_obstacle(ahead_of_arc + Point::new(-(ROBOT_RADIUS + 0.02), 0.0), 0.03);
         assert_eq!(stand(&mut g, &behind, 7, 0.001, 6, 0.0), None);
         assert_eq!(g.arcs, 0);
+        // The same obstacle on the echo's side (the left, a mover's earlier echoes): not
+        // looked at, the arc goes on the trail alone.
+        let mut echo_side = EchoMap::new(EchoMapConfig::default());
+        let mut g = Graze { turn: c.turn_rate, ..Graze::new(c, 0.0, 0.0) };
+        let left_behind = Point::new(ahead_of_arc.x - (ROBOT_RADIUS + 0.02), 0.03);
+        assert!(left_behind.distance(ahead_of_arc) < ROBOT_RADIUS + c.margin);
+        echo_side.mark_obstacle(left_behind, 0.03);
+        assert!(stand(&mut g, &echo_side, 7, 0.001, 6, 0.0).is_some());
+        // An echo on the right turns the arc the other way: the left is then the side away from
+        // it, and that obstacle refuses the arc.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        assert_eq!(stand(&mut g, &echo_side, 1, 0.001, 6, 0.0), None);
         let mut front = EchoMap::new(EchoMapConfig::default());
         front.mark_obstacle(Point::new(0.1, 0.0), 0.03);
         let mut g = Graze::new(c, 0.0, 0.0);
