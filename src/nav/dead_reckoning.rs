@@ -21,6 +21,12 @@ impl OdomPose {
         self.position + local.rotated(self.heading)
     }
 
+    /// An odometry-frame point in the robot frame (x forward, y left): the inverse of
+    /// [`OdomPose::to_odom`].
+    pub fn to_local(&self, p: Point) -> Point {
+        (p - self.position).rotated(-self.heading)
+    }
+
     /// The bearing of an odometry-frame point from the robot, rad, counter-clockwise from the
     /// heading.
     pub fn bearing_to(&self, p: Point) -> f64 {

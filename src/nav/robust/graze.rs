@@ -169,13 +169,11 @@ impl Graze {
     fn way_clear(&self, pose: OdomPose, map: &EchoMap, on_trail: impl Fn(Point, f64) -> bool) -> bool {
         let c = &self.config;
         let ahead = self.along_arc(pose, c.look).position;
-        let (sin, cos) = pose.heading.sin_cos();
-        // Left of the robot is positive; the echo's side has the sign of the turn.
-        let lateral = |q: Point| -(q.x - pose.position.x) * sin + (q.y - pose.position.y) * cos;
         on_trail(ahead, c.tolerance)
             && map
                 .obstacles_near(ahead, ROBOT_RADIUS + c.margin)
-                .filter(|&q| lateral(q) * self.turn <= 0.0)
+                // Left of the robot is +y; the echo's side has the sign of the turn.
+                .filter(|&q| pose.to_local(q).y * self.turn <= 0.0)
                 .all(|q| q.distance(ahead) >= q.distance(pose.position))
     }
 

@@ -89,7 +89,7 @@ pub fn map_clearance(map: &EchoMap, pose: OdomPose, sonar: &[f64; COUNT], margin
     let mut clear = LOOK_AHEAD;
     for q in map.obstacles_near(pose.position, LOOK_AHEAD + width + ROBOT_RADIUS) {
         // The cell's centre in the robot frame.
-        let p = (q - pose.position).rotated(-pose.heading);
+        let p = pose.to_local(q);
         if p.x > 0.0 && p.y.abs() < width && !shown_free(sonar, p) {
             let edge = (ROBOT_RADIUS * ROBOT_RADIUS - p.y.abs().min(ROBOT_RADIUS).powi(2)).sqrt();
             clear = clear.min((p.x - edge).max(0.0));

@@ -277,9 +277,7 @@ impl Plugin for RobustNavigator {
         let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
         let mut command = match (escape, route_goal, &self.config.pursuit) {
-            (Escape::None, Some(goal), Some(p)) => {
-                pursuit::command((goal - pose.position).rotated(-pose.heading), p)
-            }
+            (Escape::None, Some(goal), Some(p)) => pursuit::command(pose.to_local(goal), p),
             (Escape::None, ..) => self.config.wheel_model.command(
                 accel,
                 *ctx.command,
