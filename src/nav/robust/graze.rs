@@ -7,14 +7,14 @@
 //!
 //! Trigger: the robot has stood still for `window` s (over every period of it, within
 //! `still_distance` m of where it stands and `still_turn` rad of its heading) and a reading under
-//! `near` m fell over that time by more than `drop` m, three standard errors of the difference
-//! of two readings at that range (the sonar's stated noise; none for exact sensors) and the
-//! robot's own displacement. "Still" is loose: the controller keeps turning slowly while the
-//! guard holds the robot, and with 0.005 rad and 2 mm the strategy gained nothing on the
-//! crossing suite. So a cone turning slowly over a still obstacle fires it in static worlds
-//! too: the way check keeps those arcs off every obstacle, but they lengthen paths (README,
-//! "The robust navigator"). Readings whose noise allowance exceeds `max_noise` m are not looked
-//! at: the typical profile's is at least 8.5 cm, more than any graze falls in 0.5 s, so with it
+//! `near` m at both ends of that time fell by more than `drop` m, three standard errors of the
+//! difference of two readings at that range (the sonar's stated noise; none for exact sensors)
+//! and the robot's own displacement. "Still" is loose: the controller keeps turning while the guard
+//! holds the robot, and movers hit it so (0.005 rad and 2 mm gained nothing on the crossing
+//! suite, 0.05 rad 4 worlds, 0.3 rad 7 more). A cone turning over a still obstacle fires it in
+//! static worlds too: the way check keeps those arcs off every obstacle, but they lengthen
+//! paths (README, "The robust navigator"). Readings whose noise allowance exceeds `max_noise` m
+//! are not looked at: the typical profile's is at least 8.5 cm, more than any graze falls in 0.5 s, so with it
 //! the strategy is inert (it fired on noise, and an arc on a noisy map touched a maze wall).
 //!
 //! Motion: back at `speed` m/s on an arc that swings the rear away from the echo's side
@@ -72,7 +72,7 @@ impl Default for GrazeConfig {
             near: 0.12,
             window: 0.5,
             still_distance: 0.01,
-            still_turn: 0.05,
+            still_turn: 0.3,
             drop: 0.003,
             max_noise: 0.05,
             speed: 0.08,
@@ -136,7 +136,10 @@ impl Graze {
         for i in 0..COUNT {
             let (d, before) = (sonar[i], then[i]);
             let noise = 3.0 * (self.sigma + self.fraction * d) * std::f64::consts::SQRT_2;
+            // Near at both ends of the window: a reading that comes into `near` from beyond it
+            // is a cone turning onto an obstacle (or leaving a far one), not a graze.
             if d < c.near
+                && before < c.near
                 && noise <= c.max_noise
                 && before - d > c.drop + noise + moved
                 && nearest.is_none_or(|(n, _)| d < n)
@@ -298,10 +301,24 @@ mod tests {
         // Noisier than `max_noise` (σ = 2 cm: 8.5 cm): not looked at, however far it falls.
         let mut g = Graze::new(c, 0.02, 0.0);
         assert_eq!(stand(&mut g, &map, 7, 0.02, 6, 0.0), None);
+        // Turning on the spot at 0.4 rad/s (0.2 rad over the window) is still enough: the
+        // guard holds the robot while the controller turns it, and movers hit it so.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        let turning = (0..6).map(|k| {
+            let s = ring(7, 0.11 - 0.001 * k as f64);
+            g.update(&s, at(0.0, 0.04 * k as f64), DT, DT * k as f64, &map, trail)
+        });
+        assert_eq!(turning.filter(Option::is_some).count(), 1, "fires once the window is full");
+        // Turning onto an obstacle: the cone's reading drops from 1 m to 8 cm within the window.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        for k in 0..6 {
+            let s = ring(7, if k < 3 { 1.0 } else { 0.08 });
+            assert_eq!(g.update(&s, at(0.0, 0.04 * k as f64), DT, DT * k as f64, &map, trail), None);
+        }
         // Turning to and fro: back at the same heading, but not still over the window.
         let mut g = Graze::new(c, 0.0, 0.0);
         for k in 0..6 {
-            let heading = if k == 3 { 0.1 } else { 0.0 };
+            let heading = if k == 3 { c.still_turn + 0.05 } else { 0.0 };
             let s = ring(7, 0.11 - 0.001 * k as f64);
             assert_eq!(g.update(&s, at(0.0, heading), DT, DT * k as f64, &map, trail), None);
         }
