@@ -14,8 +14,9 @@
 //! suite, 0.05 rad 4 worlds, 0.3 rad 7 more). A cone turning over a still obstacle fires it in
 //! static worlds too: the way check keeps those arcs off every obstacle, but they lengthen
 //! paths (README, "The robust navigator"). Readings whose noise allowance exceeds `max_noise` m
-//! are not looked at: the typical profile's is at least 8.5 cm, more than any graze falls in 0.5 s, so with it
-//! the strategy is inert (it fired on noise, and an arc on a noisy map touched a maze wall).
+//! are not looked at: the typical profile's is at least 8.5 cm, more than any graze falls in
+//! 0.5 s, so with it the strategy is inert (it fired on noise, and an arc on a noisy map touched
+//! a maze wall).
 //!
 //! Motion: back at `speed` m/s on an arc that swings the rear away from the echo's side
 //! (`turn_rate` rad/s) for `hold` s. No sonar looks behind, so every period the pose `look` s
