@@ -130,6 +130,12 @@ impl EchoMap {
         self.index(p).is_some_and(|k| self.current(k) > self.config.occupied_above)
     }
 
+    /// Whether the sonars have seen `p`'s cell free (more evidence against an obstacle than
+    /// for one, not yet forgotten); unknown cells are not.
+    pub fn seen_free(&self, p: Point) -> bool {
+        self.index(p).is_some_and(|k| self.current(k) < 0.0)
+    }
+
     /// Whether an obstacle of the map lies within `r` m of `p`.
     pub fn near_obstacle(&self, p: Point, r: f64) -> bool {
         self.obstacles_near(p, r).next().is_some()

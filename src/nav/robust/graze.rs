@@ -19,11 +19,15 @@
 //! a maze wall).
 //!
 //! Motion: back at `speed` m/s on an arc that swings the rear away from the echo's side
-//! (`turn_rate` rad/s) for `hold` s. No sonar looks behind, so every period the pose `look` s
-//! ahead on the arc must lie within `tolerance` m of the trail the robot has driven (its disc
-//! swept that free), and bring the disc no nearer to any obstacle of the echo map within
+//! (`turn_rate` rad/s) for `hold` s. No sonar looks behind, so every period the disc at the pose
+//! `look` s ahead on the arc must be known free: each of [`RIM_POINTS`] points on its rim that the
+//! disc does not cover now lies within `tolerance` m of where the disc has been (the trail the
+//! robot has driven: its body swept that free of static obstacles) or in a cell of the echo map
+//! the sonars have seen free. And the disc must come no nearer to any obstacle of the map within
 //! `margin` m of it on the side away from the echo (the echo's side holds the mover's own earlier
-//! echoes); otherwise the arc ends (or does not begin).
+//! echoes). Otherwise the arc ends (or does not begin). Holding only the pose ahead to the trail
+//! (within 8 cm) was no check: 4 cm ahead of a robot whose trail ends where it stands, it always
+//! held, and an arc so vouched backed into a cylinder (`clutter_2_026`).
 
 use std::collections::VecDeque;
 
@@ -35,6 +39,10 @@ use crate::robot::ROBOT_RADIUS;
 use crate::robot::io::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, COUNT};
 use crate::world::{Point, wrap_angle};
+
+/// Points on the rim of the disc ahead that must be known free (22.5° apart: 5 cm on the rim,
+/// the echo map's cell).
+pub const RIM_POINTS: usize = 16;
 
 /// Settings of the graze strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -61,7 +69,7 @@ pub struct GrazeConfig {
     pub hold: f64,
     /// How far ahead on the arc the way is checked, s.
     pub look: f64,
-    /// How near the trail the pose ahead must be, m.
+    /// A point of the rim ahead this far beyond the disc's swept trail still counts as swept, m.
     pub tolerance: f64,
     /// Obstacles of the echo map this near the disc ahead must not come nearer, m.
     pub margin: f64,
@@ -80,7 +88,7 @@ impl Default for GrazeConfig {
             turn_rate: 0.4,
             hold: 2.0,
             look: 0.5,
-            tolerance: 0.08,
+            tolerance: 0.01,
             margin: 0.05,
         }
     }
@@ -165,15 +173,23 @@ impl Graze {
         pose.along_arc(-self.config.speed, self.turn, t)
     }
 
-    /// Whether the way `look` s ahead on the arc is vouched for: near the trail (`on_trail`
-    /// with the tolerance) and no nearer to any obstacle of the map on the side away from the
-    /// echo. Cells on the echo's side are left out: a mover passing from behind leaves its
-    /// echoes there (the map keeps them until a cone sees the cells free), and they refused most
-    /// arcs it needed; the trail check still holds there.
+    /// Whether the way `look` s ahead on the arc is vouched for: the rim of the disc there known
+    /// free where the disc does not stand now (swept by the trail, `on_trail` within the disc's
+    /// radius and the tolerance, or seen free by the sonars), and no nearer to any obstacle of
+    /// the map on the side away from the echo. Cells on the echo's side are left out of that
+    /// second test: a mover passing from behind leaves its echoes there (the map keeps them until
+    /// a cone sees the cells free), and they refused most arcs it needed.
     fn way_clear(&self, pose: OdomPose, map: &EchoMap, on_trail: impl Fn(Point, f64) -> bool) -> bool {
         let c = &self.config;
         let ahead = self.along_arc(pose, c.look).position;
-        on_trail(ahead, c.tolerance)
+        let rim_known_free = (0..RIM_POINTS).all(|k| {
+            let q = ahead
+                + Point::from_angle(std::f64::consts::TAU * k as f64 / RIM_POINTS as f64) * ROBOT_RADIUS;
+            q.distance(pose.position) <= ROBOT_RADIUS
+                || on_trail(q, ROBOT_RADIUS + c.tolerance)
+                || map.seen_free(q)
+        });
+        rim_known_free
             && map
                 .obstacles_near(ahead, ROBOT_RADIUS + c.margin)
                 // Left of the robot is +y; the echo's side has the sign of the turn.
@@ -244,6 +260,15 @@ mod tests {
         (-2.0..=0.0).contains(&p.x) && p.y.abs() <= tolerance || p.distance(Point::new(0.0, 0.0)) <= tolerance
     }
 
+    /// A map whose sonars have seen the space around the origin free: one sweep of 1 m readings
+    /// from 0.6 m behind it facing +x, one from 0.6 m ahead facing −x.
+    fn seen_around() -> EchoMap {
+        let mut map = EchoMap::new(EchoMapConfig::default());
+        map.update(at(-0.6, 0.0), &[1.0; COUNT], 0.0);
+        map.update(at(0.6, std::f64::consts::PI), &[1.0; COUNT], 0.0);
+        map
+    }
+
     /// Runs `periods` periods at `pose`, the reading on sonar `i` falling by `fall` m per period
     /// from 0.11 m; returns the last command.
     fn stand(
@@ -264,7 +289,7 @@ mod tests {
 
     #[test]
     fn a_reading_closing_on_the_still_robot_starts_an_arc_swinging_the_rear_away() {
-        let map = EchoMap::new(EchoMapConfig::default());
+        let map = seen_around();
         let c = GrazeConfig::default();
         // Sonar 7 (+60°, the left) falls 1 mm per period: 5 mm over the 0.5 s window.
         let mut g = Graze::new(c, 0.0, 0.0);
@@ -285,7 +310,8 @@ mod tests {
 
     #[test]
     fn no_arc_for_a_steady_reading_a_moving_robot_noise_or_far_echoes() {
-        let map = EchoMap::new(EchoMapConfig::default());
+        // The way is known free: only the trigger decides.
+        let map = seen_around();
         let c = GrazeConfig::default();
         // Steady, or falling by the drop's 3 mm only over the window: nothing.
         let mut g = Graze::new(c, 0.0, 0.0);
@@ -335,11 +361,19 @@ mod tests {
     fn the_arc_ends_after_its_hold_or_where_the_way_is_not_vouched_for() {
         let c = GrazeConfig::default();
         let empty = EchoMap::new(EchoMapConfig::default());
+        let seen = seen_around();
         let mut g = Graze::new(c, 0.0, 0.0);
-        assert!(stand(&mut g, &empty, 7, 0.001, 6, 0.0).is_some());
+        assert!(stand(&mut g, &seen, 7, 0.001, 6, 0.0).is_some());
         let start = 0.5;
-        assert!(g.update(&ring(7, 0.2), at(-0.05, 0.2), DT, start + c.hold - 0.05, &empty, trail).is_some());
-        assert_eq!(g.update(&ring(7, 0.2), at(-0.05, 0.2), DT, start + c.hold + 0.05, &empty, trail), None);
+        assert!(g.update(&ring(7, 0.2), at(-0.05, 0.2), DT, start + c.hold - 0.05, &seen, trail).is_some());
+        assert_eq!(g.update(&ring(7, 0.2), at(-0.05, 0.2), DT, start + c.hold + 0.05, &seen, trail), None);
+        // Turned 0.2 rad on the spot beside the straight trail, the arc leaves the strip the disc
+        // swept by more than the tolerance: on a map that has not seen that space free, no arc.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        for k in 0..6 {
+            g.update(&ring(7, 0.11 - 0.001 * k as f64), at(0.0, 0.2), DT, DT * k as f64, &empty, trail);
+        }
+        assert_eq!(g.arcs, 0);
         // No trail behind (the robot has not been there): no arc at all.
         let mut g = Graze::new(c, 0.0, 0.0);
         let mut none = None;
@@ -354,6 +388,21 @@ mod tests {
             ));
         }
         assert_eq!((none, g.arcs), (None, 0));
+        // A trail that ends where the robot stands but came in from the side (along +y, then
+        // a turn on the spot to face +x): the pose ahead is 4 cm from the trail's end, but the
+        // rim behind it was never swept, and the map has not seen it: no arc. Once a sweep of
+        // the sonars has seen it free: the arc.
+        let from_the_side = |p: Point, tol: f64| {
+            (-2.0..=0.0).contains(&p.y) && p.x.abs() <= tol || p.distance(Point::new(0.0, 0.0)) <= tol
+        };
+        for (map, expected) in [(&empty, 0), (&seen, 1)] {
+            let mut g = Graze::new(c, 0.0, 0.0);
+            for k in 0..6 {
+                let s = ring(7, 0.11 - 0.001 * k as f64);
+                g.update(&s, at(0.0, 0.0), DT, DT * k as f64, map, from_the_side);
+            }
+            assert_eq!(g.arcs, expected);
+        }
         // An obstacle of the map behind on the arc's way, that the arc would come nearer to:
         // no arc; the same obstacle ahead of the robot, which the arc leaves behind: the arc.
         let mut behind = EchoMap::new(EchoMapConfig::default());
