@@ -185,9 +185,10 @@ impl Graze {
         let rim_known_free = (0..RIM_POINTS).all(|k| {
             let q = ahead
                 + Point::from_angle(std::f64::consts::TAU * k as f64 / RIM_POINTS as f64) * ROBOT_RADIUS;
+            // The map's one cell before the trail's scan of up to 200 points.
             q.distance(pose.position) <= ROBOT_RADIUS
-                || on_trail(q, ROBOT_RADIUS + c.tolerance)
                 || map.seen_free(q)
+                || on_trail(q, ROBOT_RADIUS + c.tolerance)
         });
         rim_known_free
             && map
