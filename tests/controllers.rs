@@ -322,6 +322,26 @@ fn the_graze_arc_backs_only_into_space_known_free() {
     assert_eq!(o.collisions, 0, "{}", o.summary());
 }
 
+#[test]
+fn the_narrow_way_takes_the_robot_through_a_gap_the_usual_plan_closes() {
+    // World 30 of the clutter generator at seed 1 (the tuned suite; static): its widest way leaves
+    // 11 cm a side, but the route inflating the echo cells by the robot's radius closes it on the
+    // map, and the robot circled through the unknown space round the field until the time limit
+    // (ending behind its start after 300 s). The narrow plan takes the way through (3 of its
+    // 217 plans). Measured on the simulated robot: reached in 120 s, nothing touched; with the
+    // narrow plan off, not reached in the same time.
+    let world = generate::generate(&Kind::default_named("clutter").unwrap(), 1, 30).unwrap();
+    let config = SimConfig { time_limit: Some(300.0), ..SimConfig::default() };
+    let (o, path, target) = drive_configured(Choice::named("robust"), &world, config.clone());
+    assert!(o.reached && o.time_s < 200.0, "{}", o.summary());
+    assert_eq!(o.collisions, 0, "{:?}", o.contacts);
+    assert!(path.last().unwrap().distance(target) <= world.reach_radius + 0.01);
+    let without = Choice { without: vec!["narrow".into()], ..Choice::named("robust") };
+    let (o, path, target) = drive_configured(without, &world, config);
+    assert!(!o.reached, "{}", o.summary());
+    assert!(path.last().unwrap().distance(target) > 3.0, "{}", o.summary());
+}
+
 /// Whether two paths are the same, bit for bit.
 fn same_path(a: &[Point], b: &[Point]) -> bool {
     a.len() == b.len()

@@ -19,8 +19,9 @@ pub struct NavArgs {
     /// The controller's settings as RON (robust and the baselines; their defaults otherwise).
     #[arg(long, value_name = "FILE.ron")]
     pub controller_config: Option<PathBuf>,
-    /// Switch one of the robust navigator's strategies off (route, pursuit, stall, approach, retreat,
-    /// graze, guard, dropout), or the paper's state memory on (memory); repeatable.
+    /// Switch one of the robust navigator's strategies off (route, narrow, pursuit, stall,
+    /// approach, retreat, graze, guard, dropout), or the paper's state memory on (memory);
+    /// repeatable.
     #[arg(long, value_name = "STRATEGY", value_parser = neurofuzzy_nav::nav::RobustConfig::STRATEGIES)]
     pub without: Vec<String>,
     #[command(flatten)]

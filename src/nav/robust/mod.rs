@@ -3,6 +3,8 @@
 //! (README, "The robust navigator"):
 //! - [`route`]: a short-term map of sonar echoes by dead reckoning ([`crate::nav::echo_map`])
 //!   and the way to the target through it; the controller steers for a point on that way;
+//!   `narrow`: a second plan with the echoes inflated by less, taken where going round
+//!   costs much more;
 //! - [`stall`]: leaving places where the robot makes no headway;
 //! - [`approach`]: yielding to echoes that close in (movers);
 //! - [`retreat`]: backing out of a mover's way along the trail just driven, when it keeps
@@ -105,13 +107,18 @@ impl Default for RobustConfig {
 
 impl RobustConfig {
     /// The strategies by name, as the ablation switches them off.
-    pub const STRATEGIES: [&'static str; 9] =
-        ["route", "pursuit", "stall", "approach", "retreat", "graze", "guard", "dropout", "memory"];
+    pub const STRATEGIES: [&'static str; 10] =
+        ["route", "narrow", "pursuit", "stall", "approach", "retreat", "graze", "guard", "dropout", "memory"];
 
     /// These settings with one strategy switched off (or on, for `memory`).
     pub fn without(mut self, strategy: &str) -> Option<Self> {
         match strategy {
             "route" => self.route = None,
+            "narrow" => {
+                if let Some(r) = &mut self.route {
+                    r.narrow_margin = None;
+                }
+            }
             "pursuit" => self.pursuit = None,
             "stall" => self.stall = None,
             "approach" => self.approach = None,
@@ -192,7 +199,10 @@ impl RobustNavigator {
     pub fn report(&self) -> Vec<(&'static str, String)> {
         let mut out = Vec::new();
         if let Some(r) = &self.route {
-            out.push(("route plans", format!("{} ({} without a way)", r.plans, r.failures)));
+            out.push((
+                "route plans",
+                format!("{} ({} without a way, {} narrow)", r.plans, r.failures, r.narrow),
+            ));
         }
         if let Some(s) = &self.stall {
             out.push(("stalls left", s.stalls.to_string()));

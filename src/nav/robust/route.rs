@@ -9,6 +9,15 @@
 //! bearing of the point `lookahead` m along the route instead of the target's. With no route
 //! (the map closes the way, e.g. after drift), the map is cleared and the target's own bearing
 //! used until the next plan.
+//!
+//! Narrow ways: an echo cell's centre may lie up to 3.75 cm in front of the surface that
+//! echoed (the echo band is 1.5 cells deep), so inflating echo cells by the robot's radius
+//! closes ways the robot's disc fits through with 5–8 cm a side, and the plan then leads
+//! round through unknown space, often into a dead end and back (the circling failures of
+//! clutter). Each plan is therefore also made on the echoes inflated by less
+//! ([`RouteConfig::narrow_margin`]), and that way is taken when the usual one is missing or
+//! longer by more than [`RouteConfig::narrow_detour`]: a narrow way is worth trying when
+//! going round costs much more, and otherwise not (the guard may refuse it).
 
 use serde::{Deserialize, Serialize};
 
@@ -31,11 +40,24 @@ pub struct RouteConfig {
     pub plan_margin: f64,
     /// The success disc the route leads into, m (the target's reach radius is not sensed).
     pub goal_radius: f64,
+    /// Clearance beyond the robot's radius of the narrow plan, m (negative: nearer than the
+    /// radius to an echo cell's centre); `None`: no narrow plan.
+    pub narrow_margin: Option<f64>,
+    /// The narrow way is taken when the usual one is longer by more than this, m, or missing.
+    pub narrow_detour: f64,
 }
 
 impl Default for RouteConfig {
     fn default() -> Self {
-        RouteConfig { replan_every: 1.0, lookahead: 0.8, margin: 0.0, plan_margin: 4.0, goal_radius: 0.1 }
+        RouteConfig {
+            replan_every: 1.0,
+            lookahead: 0.8,
+            margin: 0.0,
+            plan_margin: 4.0,
+            goal_radius: 0.1,
+            narrow_margin: Some(-0.02),
+            narrow_detour: 1.0,
+        }
     }
 }
 
@@ -47,16 +69,20 @@ pub struct Route {
     /// The grid of the latest plan, to keep the point ahead in sight.
     grid: Option<crate::planner::OccupancyGrid>,
     planned_at: f64,
+    /// The margin the way in `path` was planned with.
+    path_margin: f64,
     /// Plans made, and plans that found no way.
     pub plans: u64,
     /// Plans that found no way (the map was cleared).
     pub failures: u64,
+    /// Plans that took the narrow way.
+    pub narrow: u64,
 }
 
 impl Route {
     /// A route that plans on the first call.
     pub fn new(config: RouteConfig) -> Self {
-        Route { config, planned_at: f64::NEG_INFINITY, ..Default::default() }
+        Route { config, planned_at: f64::NEG_INFINITY, path_margin: config.margin, ..Default::default() }
     }
 
     /// The planned way, odometry frame.
@@ -68,8 +94,10 @@ impl Route {
     /// own surroundings (which planning takes as free).
     fn blocked(&self, map: &EchoMap, from: Point) -> bool {
         const CHECK_AHEAD: f64 = 3.0;
-        let clear = ROBOT_RADIUS + self.config.margin * 0.5;
-        let skip = ROBOT_RADIUS + self.config.margin;
+        // Half the plan's margin (its own echoes never block it), or all of a negative one:
+        // the narrow way passes nearer than the radius to the echoes it was planned among.
+        let clear = ROBOT_RADIUS + self.path_margin.min(self.path_margin * 0.5);
+        let skip = ROBOT_RADIUS + self.path_margin;
         let mut a = from;
         let mut along = 0.0;
         for &b in &self.path[1..] {
@@ -100,24 +128,24 @@ impl Route {
         if due {
             self.planned_at = now;
             self.plans += 1;
-            let inflate = ROBOT_RADIUS + self.config.margin;
-            let grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
-            // The robot may stand within the inflation of an echo: the way starts by leaving it
-            // for the nearest free cell (away from the echo), not through it.
-            let start =
-                if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
-            let plan = start
-                .map(|s| (s, grid.clone().search(s, target, self.config.goal_radius.max(map.config().cell))));
-            self.grid = Some(grid);
-            match plan {
-                Some((s, Ok(plan))) => {
-                    self.path = if s == here {
-                        plan.points
-                    } else {
-                        std::iter::once(here).chain(plan.points).collect()
-                    };
+            let usual = self.plan(map, here, target, self.config.margin);
+            let narrow = self.config.narrow_margin.map(|m| (m, self.plan(map, here, target, m)));
+            let length = |p: &Option<(Vec<Point>, f64)>| p.as_ref().map_or(f64::INFINITY, |p| p.1);
+            let chosen = match narrow {
+                Some((m, (way, grid)))
+                    if way.is_some() && length(&way) + self.config.narrow_detour < length(&usual.0) =>
+                {
+                    self.narrow += 1;
+                    (m, way, grid)
                 }
-                _ => {
+                _ => (self.config.margin, usual.0, usual.1),
+            };
+            let (margin, way, grid) = chosen;
+            self.grid = Some(grid);
+            self.path_margin = margin;
+            match way {
+                Some((points, _)) => self.path = points,
+                None => {
                     self.failures += 1;
                     self.path.clear();
                     map.clear();
@@ -136,6 +164,32 @@ impl Route {
             }
             look -= 0.1;
         }
+    }
+
+    /// A way from `here` on the map's echoes inflated by the robot's radius and `margin`, and
+    /// its length (`None`: no way), with the grid it was planned on.
+    fn plan(
+        &self,
+        map: &EchoMap,
+        here: Point,
+        target: Point,
+        margin: f64,
+    ) -> (Option<(Vec<Point>, f64)>, crate::planner::OccupancyGrid) {
+        let inflate = ROBOT_RADIUS + margin;
+        let grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
+        // The robot may stand within the inflation of an echo: the way starts by leaving it
+        // for the nearest free cell (away from the echo), not through it.
+        let start = if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
+        let goal = self.config.goal_radius.max(map.config().cell);
+        let way = start.and_then(|s| {
+            let plan = grid.clone().search(s, target, goal).ok()?;
+            Some(if s == here {
+                (plan.points, plan.length)
+            } else {
+                (std::iter::once(here).chain(plan.points).collect(), plan.length + here.distance(s))
+            })
+        });
+        (way, grid)
     }
 
     /// The point `lookahead` m along the path beyond the robot's projection on it.
@@ -190,5 +244,80 @@ mod tests {
         assert_eq!(route.plans, 2, "replanned before the period was up");
         assert!(g.y.abs() > 0.05, "heads beside the echo: {g:?}");
         assert!(route.path().iter().all(|p| !map.near_obstacle(*p, ROBOT_RADIUS)));
+    }
+
+    /// A map holding a wall of echo cells across the way from (0, 0.1) to (2, 0.1), in two
+    /// parts offset like a chicane: cells of column 20 (x = 1.025 m) up to row 0 (y = 0.025 m),
+    /// and of column 23 (x = 1.175 m) from row 4 (y = 0.225 m) on, each 3 m long. Between the
+    /// two ends the robot's disc fits with 4–6 cm to spare, but every cell there lies within
+    /// 2.24 cells (0.112 m, under the robot's radius) of an end: the usual plan must go round a
+    /// wall (about 6 m further), the narrow one passes.
+    fn chicane() -> EchoMap {
+        let mut map = EchoMap::new(EchoMapConfig::default());
+        let cell = |i: i32, j: i32| Point::new(0.025 + 0.05 * i as f64, 0.025 + 0.05 * j as f64);
+        for j in -60..=0 {
+            map.mark_obstacle(cell(20, j), 0.0);
+        }
+        for j in 4..=64 {
+            map.mark_obstacle(cell(23, j), 0.0);
+        }
+        map
+    }
+
+    fn way_length(path: &[Point]) -> f64 {
+        path.windows(2).map(|w| w[0].distance(w[1])).sum()
+    }
+
+    #[test]
+    fn the_narrow_way_is_taken_only_when_going_round_costs_more_than_the_detour() {
+        let (pose, target) =
+            (OdomPose { position: Point::new(0.0, 0.1), ..Default::default() }, Point::new(2.0, 0.1));
+        let clear_of_echoes = |route: &Route, map: &EchoMap, r: f64| {
+            route
+                .path()
+                .windows(2)
+                .all(|w| (0..=20).all(|s| !map.near_obstacle(w[0].lerp(w[1], s as f64 / 20.0), r)))
+        };
+        // The default: the chicane is passed, nearer than the robot's radius to an echo cell's
+        // centre but farther than the narrow margin allows.
+        let mut map = chicane();
+        let mut route = Route::new(RouteConfig::default());
+        route.subgoal(&mut map, pose, target, 0.0).unwrap();
+        assert_eq!((route.plans, route.narrow, route.failures), (1, 1, 0));
+        assert!(way_length(route.path()) < 2.3, "through the chicane: {:?}", route.path());
+        assert!(!clear_of_echoes(&route, &map, ROBOT_RADIUS), "the usual plan could not pass here");
+        assert!(clear_of_echoes(&route, &map, ROBOT_RADIUS - 0.02 - 0.005));
+        // Its own margin decides when the way counts as blocked: not replanned before its time.
+        route.subgoal(&mut map, pose, target, 0.5).unwrap();
+        assert_eq!(route.plans, 1);
+
+        // Without the narrow plan: round the end of a wall, beyond its 3 m.
+        let mut map = chicane();
+        let mut route = Route::new(RouteConfig { narrow_margin: None, ..RouteConfig::default() });
+        route.subgoal(&mut map, pose, target, 0.0).unwrap();
+        assert_eq!(route.narrow, 0);
+        assert!(route.path().iter().any(|p| p.y.abs() > 3.0), "round a wall: {:?}", route.path());
+        assert!(clear_of_echoes(&route, &map, ROBOT_RADIUS - 0.005));
+
+        // Going round costs less than the detour allowed: the usual way, though longer.
+        let mut map = chicane();
+        let mut route = Route::new(RouteConfig { narrow_detour: 20.0, ..RouteConfig::default() });
+        route.subgoal(&mut map, pose, target, 0.0).unwrap();
+        assert_eq!(route.narrow, 0);
+        assert!(way_length(route.path()) > 6.0);
+
+        // The usual plan finds no way at all (a wall across the whole plan, but for the
+        // chicane): the narrow one is taken.
+        let mut map = chicane();
+        let cell = |i: i32, j: i32| Point::new(0.025 + 0.05 * i as f64, 0.025 + 0.05 * j as f64);
+        for j in -200..=-60 {
+            map.mark_obstacle(cell(20, j), 0.0);
+        }
+        for j in 64..=200 {
+            map.mark_obstacle(cell(23, j), 0.0);
+        }
+        let mut route = Route::new(RouteConfig { narrow_detour: 20.0, ..RouteConfig::default() });
+        route.subgoal(&mut map, pose, target, 0.0).unwrap();
+        assert_eq!((route.narrow, route.failures), (1, 0));
     }
 }
