@@ -12,7 +12,7 @@
 //!
 //! Narrow ways: an echo cell's centre may lie up to 3.75 cm in front of the surface that
 //! echoed (the echo band is 1.5 cells deep), so inflating echo cells by the robot's radius
-//! closes ways the robot's disc fits through with 5–8 cm a side, and the plan then leads
+//! closes ways the robot's disc fits through with 5–11 cm a side, and the plan then leads
 //! round through unknown space, often into a dead end and back (the circling failures of
 //! clutter). Each plan is therefore also made on the echoes inflated by less
 //! ([`RouteConfig::narrow_margin`]), and that way is taken when the usual one is missing or
@@ -59,6 +59,14 @@ impl Default for RouteConfig {
             narrow_detour: 1.0,
         }
     }
+}
+
+/// A planned way: from the robot's position into the goal disc, odometry frame.
+#[derive(Clone, Debug)]
+struct Way {
+    points: Vec<Point>,
+    /// Its length, m.
+    length: f64,
 }
 
 /// The route's state.
@@ -130,8 +138,8 @@ impl Route {
             self.plans += 1;
             let usual = self.plan(map, here, target, self.config.margin);
             let narrow = self.config.narrow_margin.map(|m| (m, self.plan(map, here, target, m)));
-            let length = |p: &Option<(Vec<Point>, f64)>| p.as_ref().map_or(f64::INFINITY, |p| p.1);
-            let chosen = match narrow {
+            let length = |w: &Option<Way>| w.as_ref().map_or(f64::INFINITY, |w| w.length);
+            let (margin, way, grid) = match narrow {
                 Some((m, (way, grid)))
                     if way.is_some() && length(&way) + self.config.narrow_detour < length(&usual.0) =>
                 {
@@ -140,11 +148,10 @@ impl Route {
                 }
                 _ => (self.config.margin, usual.0, usual.1),
             };
-            let (margin, way, grid) = chosen;
             self.grid = Some(grid);
             self.path_margin = margin;
             match way {
-                Some((points, _)) => self.path = points,
+                Some(way) => self.path = way.points,
                 None => {
                     self.failures += 1;
                     self.path.clear();
@@ -174,7 +181,7 @@ impl Route {
         here: Point,
         target: Point,
         margin: f64,
-    ) -> (Option<(Vec<Point>, f64)>, crate::planner::OccupancyGrid) {
+    ) -> (Option<Way>, crate::planner::OccupancyGrid) {
         let inflate = ROBOT_RADIUS + margin;
         let grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
         // The robot may stand within the inflation of an echo: the way starts by leaving it
@@ -184,9 +191,10 @@ impl Route {
         let way = start.and_then(|s| {
             let plan = grid.clone().search(s, target, goal).ok()?;
             Some(if s == here {
-                (plan.points, plan.length)
+                Way { points: plan.points, length: plan.length }
             } else {
-                (std::iter::once(here).chain(plan.points).collect(), plan.length + here.distance(s))
+                let points = std::iter::once(here).chain(plan.points).collect();
+                Way { points, length: plan.length + here.distance(s) }
             })
         });
         (way, grid)
