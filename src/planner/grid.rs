@@ -234,7 +234,7 @@ impl OccupancyGrid {
                 });
             }
         }
-        let length = points.windows(2).map(|w| w[0].distance(w[1])).sum();
+        let length = crate::world::polyline_length(&points);
         Plan { points, length, resolution: self.res }
     }
 }

@@ -137,8 +137,16 @@ impl Route {
             self.planned_at = now;
             self.plans += 1;
             let usual = self.plan(map, here, target, self.config.margin);
-            let narrow = self.config.narrow_margin.map(|m| (m, self.plan(map, here, target, m)));
             let length = |w: &Option<Way>| w.as_ref().map_or(f64::INFINITY, |w| w.length);
+            // No way into the goal disc is shorter than the straight line: a usual way within the
+            // detour of that leaves the narrow one no chance, so it is not planned (the slack
+            // covers the rounding of a way's summed length).
+            let shortest = here.distance(target) - self.goal_radius(map) - 1e-9;
+            let narrow = self
+                .config
+                .narrow_margin
+                .filter(|_| length(&usual.0) >= shortest + self.config.narrow_detour)
+                .map(|m| (m, self.plan(map, here, target, m)));
             let (margin, way, grid) = match narrow {
                 Some((m, (way, grid)))
                     if way.is_some() && length(&way) + self.config.narrow_detour < length(&usual.0) =>
@@ -173,6 +181,11 @@ impl Route {
         }
     }
 
+    /// The radius of the disc round the target the way leads into: no finer than a map cell.
+    fn goal_radius(&self, map: &EchoMap) -> f64 {
+        self.config.goal_radius.max(map.config().cell)
+    }
+
     /// A way from `here` on the map's echoes inflated by the robot's radius and `margin`, and
     /// its length (`None`: no way), with the grid it was planned on.
     fn plan(
@@ -187,9 +200,8 @@ impl Route {
         // The robot may stand within the inflation of an echo: the way starts by leaving it
         // for the nearest free cell (away from the echo), not through it.
         let start = if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
-        let goal = self.config.goal_radius.max(map.config().cell);
         let way = start.and_then(|s| {
-            let plan = grid.clone().search(s, target, goal).ok()?;
+            let plan = grid.clone().search(s, target, self.goal_radius(map)).ok()?;
             Some(if s == here {
                 Way { points: plan.points, length: plan.length }
             } else {
@@ -230,6 +242,7 @@ mod tests {
     use super::*;
     use crate::nav::echo_map::EchoMapConfig;
     use crate::robot::sonar::{COUNT, MAX_RANGE};
+    use crate::world::polyline_length;
 
     #[test]
     fn the_route_goes_round_an_echo_and_replans_when_one_lands_on_it() {
@@ -262,7 +275,6 @@ mod tests {
     /// wall (about 6 m further), the narrow one passes.
     fn chicane() -> EchoMap {
         let mut map = EchoMap::new(EchoMapConfig::default());
-        let cell = |i: i32, j: i32| Point::new(0.025 + 0.05 * i as f64, 0.025 + 0.05 * j as f64);
         for j in -60..=0 {
             map.mark_obstacle(cell(20, j), 0.0);
         }
@@ -272,8 +284,9 @@ mod tests {
         map
     }
 
-    fn way_length(path: &[Point]) -> f64 {
-        path.windows(2).map(|w| w[0].distance(w[1])).sum()
+    /// The centre of the echo map's cell (i, j) counted from the one at the origin.
+    fn cell(i: i32, j: i32) -> Point {
+        Point::new(0.025 + 0.05 * i as f64, 0.025 + 0.05 * j as f64)
     }
 
     #[test]
@@ -292,7 +305,7 @@ mod tests {
         let mut route = Route::new(RouteConfig::default());
         route.subgoal(&mut map, pose, target, 0.0).unwrap();
         assert_eq!((route.plans, route.narrow, route.failures), (1, 1, 0));
-        assert!(way_length(route.path()) < 2.3, "through the chicane: {:?}", route.path());
+        assert!(polyline_length(route.path()) < 2.3, "through the chicane: {:?}", route.path());
         assert!(!clear_of_echoes(&route, &map, ROBOT_RADIUS), "the usual plan could not pass here");
         assert!(clear_of_echoes(&route, &map, ROBOT_RADIUS - 0.02 - 0.005));
         // Its own margin decides when the way counts as blocked: not replanned before its time.
@@ -312,12 +325,11 @@ mod tests {
         let mut route = Route::new(RouteConfig { narrow_detour: 20.0, ..RouteConfig::default() });
         route.subgoal(&mut map, pose, target, 0.0).unwrap();
         assert_eq!(route.narrow, 0);
-        assert!(way_length(route.path()) > 6.0);
+        assert!(polyline_length(route.path()) > 6.0);
 
         // The usual plan finds no way at all (a wall across the whole plan, but for the
         // chicane): the narrow one is taken.
         let mut map = chicane();
-        let cell = |i: i32, j: i32| Point::new(0.025 + 0.05 * i as f64, 0.025 + 0.05 * j as f64);
         for j in -200..=-60 {
             map.mark_obstacle(cell(20, j), 0.0);
         }
