@@ -103,34 +103,39 @@ fn paired_step_overhead() {
     const STEPS: usize = 500;
     println!("\npaired rounds (median of {ROUNDS}, {STEPS} steps each): full step / bare Rapier step");
     for (name, world) in worlds() {
-        let warm = || {
-            let mut sim = Simulation::new(&world, endless()).unwrap();
-            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
-            for _ in 0..100 {
-                sim.step(&mut [&mut nav as &mut dyn Plugin]);
-            }
-            (sim, nav)
-        };
-        let us_per_step = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e6 / STEPS as f64;
-        let p = paired(
-            ROUNDS,
-            || (warm(), warm().0),
-            |((a, nav), _)| {
-                let t = std::time::Instant::now();
-                for _ in 0..STEPS {
-                    a.step(&mut [nav as &mut dyn Plugin]);
+        // The default re-anchors the wheel joints every step; the second row leaves them alone
+        // while they lag the heading by at most 1 mrad (`SimConfig::wheel_axes_tolerance`).
+        for (label, tolerance) in [("", None), (", wheel axes within 1 mrad", Some(1e-3))] {
+            let config = SimConfig { wheel_axes_tolerance: tolerance, ..endless() };
+            let warm = || {
+                let mut sim = Simulation::new(&world, config.clone()).unwrap();
+                let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+                for _ in 0..100 {
+                    sim.step(&mut [&mut nav as &mut dyn Plugin]);
                 }
-                us_per_step(t)
-            },
-            |(_, b)| {
-                let t = std::time::Instant::now();
-                for _ in 0..STEPS {
-                    b.physics_mut().step();
-                }
-                us_per_step(t)
-            },
-        );
-        println!("step/{name}: full {:.2} µs, bare {:.2} µs, ratio {:.3}×", p.a, p.b, p.ratio);
+                (sim, nav)
+            };
+            let us_per_step = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e6 / STEPS as f64;
+            let p = paired(
+                ROUNDS,
+                || (warm(), warm().0),
+                |((a, nav), _)| {
+                    let t = std::time::Instant::now();
+                    for _ in 0..STEPS {
+                        a.step(&mut [nav as &mut dyn Plugin]);
+                    }
+                    us_per_step(t)
+                },
+                |(_, b)| {
+                    let t = std::time::Instant::now();
+                    for _ in 0..STEPS {
+                        b.physics_mut().step();
+                    }
+                    us_per_step(t)
+                },
+            );
+            println!("step/{name}{label}: full {:.2} µs, bare {:.2} µs, ratio {:.3}×", p.a, p.b, p.ratio);
+        }
     }
 }
 

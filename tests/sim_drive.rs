@@ -197,3 +197,67 @@ fn the_target_body_follows_its_motion_every_step() {
         assert!(steps >= 5999 && (moved > 1.0) == moves, "{name}: {steps} steps, target moved {moved} m");
     }
 }
+
+/// The wheel joints' axes are set to the heading predicted for the middle of each step; with a
+/// tolerance they are left alone while the wheel targets hold and that heading stays within it of
+/// the one they were set to. The axes never lag more, and the episode ends as without it, within a
+/// small difference.
+#[test]
+fn the_wheel_axes_follow_the_heading_within_their_tolerance() {
+    use neurofuzzy_nav::fuzzy::Controller;
+    use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+    let world = support::world("complex_static");
+    let wrapped = |a: f64| a.sin().atan2(a.cos());
+    let run = |tolerance: Option<f64>| {
+        let config = SimConfig { wheel_axes_tolerance: tolerance, ..SimConfig::default() };
+        let mut sim = Simulation::new(&world, config).unwrap();
+        let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+        let axes = |sim: &Simulation| -> Vec<f64> {
+            sim.physics()
+                .impulse_joints
+                .iter()
+                .map(|(_, j)| j.data.local_frame1.rotation.angle() as f64)
+                .collect()
+        };
+        let (mut anchorings, mut steps, mut largest_lag) = (0, 0, 0.0_f64);
+        let mut anchored = axes(&sim);
+        loop {
+            // The heading predicted for the middle of the coming step, as the drive predicts it.
+            let before = sim.robot();
+            let mid = before.heading + before.yaw_rate * sim.config().physics_dt / 2.0;
+            if !sim.step(&mut [&mut nav as &mut dyn Plugin]) {
+                break;
+            }
+            let now = axes(&sim);
+            assert_eq!(now.len(), 2);
+            anchorings += usize::from(now != anchored);
+            steps += 1;
+            for a in &now {
+                largest_lag = largest_lag.max(wrapped(a - mid).abs());
+            }
+            anchored = now;
+        }
+        (sim.outcome().cloned().expect("finished"), anchorings, steps, largest_lag)
+    };
+    let (exact, exact_anchorings, exact_steps, exact_lag) = run(None);
+    let (lazy, lazy_anchorings, lazy_steps, lazy_lag) = run(Some(1e-3));
+    assert!(exact.reached && lazy.reached, "{exact:?}\n{lazy:?}");
+    assert!(exact_anchorings * 100 >= exact_steps * 99, "{exact_anchorings} of {exact_steps} steps");
+    assert!(exact_lag < 1e-6, "{exact_lag} rad");
+    assert!(lazy_anchorings * 2 < lazy_steps, "{lazy_anchorings} of {lazy_steps} steps");
+    assert!(lazy_lag > 5e-4 && lazy_lag < 1e-3 + 1e-6, "{lazy_lag} rad");
+    assert!((lazy.time_s - exact.time_s).abs() < 1.0, "{} vs {} s", lazy.time_s, exact.time_s);
+    let path = (lazy.path_length_m / exact.path_length_m - 1.0).abs();
+    assert!(path < 0.01, "path {} vs {} m", lazy.path_length_m, exact.path_length_m);
+    assert_eq!((exact.collisions, lazy.collisions), (0, 0));
+}
+
+#[test]
+fn a_negative_wheel_axes_tolerance_is_refused() {
+    let world = open_world("");
+    for bad in [-1e-3, f64::NAN, f64::INFINITY] {
+        let config = SimConfig { wheel_axes_tolerance: Some(bad), ..SimConfig::default() };
+        let err = Simulation::new(&world, config).err().expect("refused");
+        assert!(err.to_string().contains("wheel axes' tolerance"), "{err}");
+    }
+}

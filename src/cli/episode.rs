@@ -56,6 +56,11 @@ pub struct NavArgs {
     /// Multiply the noise levels by K (2: twice the typical profile).
     #[arg(long, value_name = "K", default_value_t = 1.0)]
     pub noise_scale: f64,
+    /// Re-anchor the wheel joints only when the wheel targets change or the heading has turned
+    /// more than this since (rad, e.g. 0.001): a faster step, slightly different trajectories.
+    /// Default: every step.
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub wheel_axes_tolerance: Option<f64>,
 }
 
 impl NavArgs {
@@ -111,12 +116,15 @@ impl NavArgs {
             (Some(n), 1.0) => label += &format!(", noise {}", stem(n)),
             (Some(n), k) => label += &format!(", noise {} x{k}", stem(n)),
         }
+        if let Some(t) = self.wheel_axes_tolerance {
+            label += &format!(", wheel axes within {t} rad");
+        }
         label
     }
 
     /// Every setting, for the records of a benchmark.
     pub fn settings(&self) -> serde_json::Value {
-        serde_json::json!({
+        let mut settings = serde_json::json!({
             "controller": self.controller,
             "controller_config": self.controller_config,
             "without": self.without,
@@ -131,7 +139,12 @@ impl NavArgs {
             "time_limit": self.time_limit,
             "noise": self.noise,
             "noise_scale": self.noise_scale,
-        })
+        });
+        // Only when set, so that records of the default settings stay as they were.
+        if let Some(t) = self.wheel_axes_tolerance {
+            settings["wheel_axes_tolerance"] = t.into();
+        }
+        settings
     }
 
     /// The simulation's settings (the seed left at its default).
@@ -142,6 +155,7 @@ impl NavArgs {
             time_limit: self.time_limit,
             noise,
             noise_scale: self.noise_scale,
+            wheel_axes_tolerance: self.wheel_axes_tolerance,
             ..SimConfig::default()
         })
     }

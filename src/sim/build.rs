@@ -73,6 +73,7 @@ fn add_robot(
     physics: &mut PhysicsWorld,
     world: &World,
     spec: &RobotSpec,
+    axes_tolerance: Option<f64>,
 ) -> (RigidBodyHandle, ColliderHandle, Drive) {
     let ground = physics.insert_body(RigidBodyBuilder::fixed());
     let chassis = physics.insert_body(
@@ -90,7 +91,7 @@ fn add_robot(
             .active_events(ActiveEvents::COLLISION_EVENTS),
         Some(chassis),
     );
-    let drive = Drive::new(physics, ground, chassis, spec);
+    let drive = Drive::new(physics, ground, chassis, spec, axes_tolerance);
     (chassis, collider, drive)
 }
 
@@ -103,13 +104,17 @@ impl Simulation {
         if !(dt.is_finite() && dt > 0.0 && period.is_finite() && period >= dt * 0.999) {
             return Err(SimError::Timing { dt, period });
         }
+        if let Some(tolerance) = config.wheel_axes_tolerance.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+            return Err(SimError::WheelAxesTolerance(tolerance));
+        }
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::ZERO;
         physics.integration_parameters.dt = dt as Real;
         add_obstacles(&mut physics, &world.obstacles)?;
         let movers = add_movers(&mut physics, world)?;
         let target_body = add_target(&mut physics, world);
-        let (chassis, robot_collider, drive) = add_robot(&mut physics, world, &config.robot);
+        let (chassis, robot_collider, drive) =
+            add_robot(&mut physics, world, &config.robot, config.wheel_axes_tolerance);
 
         // The scale is checked as the levels it multiplies are.
         let scale = noise::check_non_negative(config.noise_scale).map_err(|message| NoiseError {

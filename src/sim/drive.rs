@@ -6,6 +6,13 @@
 //! speed clamped to ±0.15 m/s) and lateral grip (target 0, force limit = μ × wheel load), so
 //! other bodies can still push the robot. Before each step the ground-side frame is re-anchored at
 //! the wheel, oriented at the heading predicted for mid-step, so the axes turn with the robot.
+//!
+//! Touching a joint makes Rapier rebuild its joint layout for the step, most of what a step costs
+//! beyond Rapier's own. With [`SimConfig::wheel_axes_tolerance`](super::SimConfig) the joints are
+//! left alone while the wheel targets are unchanged and the mid-step heading lies within the
+//! tolerance of the one they were anchored at: the axes then lag the chassis by at most that
+//! angle. (Only the ground frame's orientation matters: Rapier applies a free axis's force at the
+//! chassis-side anchor, and the ground body does not move, so a stale anchor point changes nothing.)
 
 use rapier2d::prelude::*;
 
@@ -22,6 +29,11 @@ const WHEEL_Y: [f64; 2] = [WHEEL_BASE / 2.0, -WHEEL_BASE / 2.0];
 pub(crate) struct Drive {
     joints: [ImpulseJointHandle; 2],
     chassis: RigidBodyHandle,
+    /// Largest lag of the axes behind the heading before they are re-anchored, rad; `None`:
+    /// re-anchored every step.
+    axes_tolerance: Option<Real>,
+    /// The mid-step heading and the wheel targets the joints were last set to.
+    anchored: Option<(Real, [Real; 2])>,
 }
 
 impl Drive {
@@ -30,6 +42,7 @@ impl Drive {
         ground: RigidBodyHandle,
         chassis: RigidBodyHandle,
         spec: &RobotSpec,
+        axes_tolerance: Option<f64>,
     ) -> Self {
         let joints = WHEEL_Y.map(|y| {
             let joint = GenericJointBuilder::new(JointAxesMask::empty())
@@ -41,11 +54,12 @@ impl Drive {
                 .build();
             world.insert_impulse_joint(ground, chassis, joint)
         });
-        Drive { joints, chassis }
+        Drive { joints, chassis, axes_tolerance: axes_tolerance.map(|t| t as Real), anchored: None }
     }
 
-    /// Sets the wheel targets for the coming step and re-anchors the joints.
-    pub fn apply(&self, world: &mut PhysicsWorld, command: WheelCommand, dt: Real) {
+    /// Sets the wheel targets for the coming step and re-anchors the joints (unless, with an axes
+    /// tolerance, neither has moved enough to matter).
+    pub fn apply(&mut self, world: &mut PhysicsWorld, command: WheelCommand, dt: Real) {
         let body = &world.bodies[self.chassis];
         let (pos, heading, omega) = (*body.position(), body.rotation().angle(), body.angvel());
         let mid_heading = heading + omega * dt / 2.0;
@@ -53,12 +67,26 @@ impl Drive {
             let v = if v.is_finite() { v } else { 0.0 };
             v.clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED) as Real
         });
+        if self.anchoring_holds(mid_heading, targets) {
+            return;
+        }
+        self.anchored = Some((mid_heading, targets));
         for ((handle, y), target) in self.joints.iter().zip(WHEEL_Y).zip(targets) {
             let anchor = pos.transform_point(Vector::new(0.0, y as Real));
             if let Some(joint) = world.impulse_joints.get_mut(*handle, true) {
                 joint.data.set_local_frame1(Pose::new(anchor, mid_heading));
                 joint.data.set_motor_velocity(JointAxis::LinX, target, MOTOR_FACTOR);
             }
+        }
+    }
+
+    /// Whether the joints as last set still do, within the axes tolerance.
+    fn anchoring_holds(&self, mid_heading: Real, targets: [Real; 2]) -> bool {
+        match (self.axes_tolerance, self.anchored) {
+            (Some(tolerance), Some((heading, anchored_targets))) => {
+                anchored_targets == targets && (mid_heading - heading).abs() <= tolerance
+            }
+            _ => false,
         }
     }
 }

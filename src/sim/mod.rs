@@ -78,6 +78,14 @@ pub struct SimConfig {
     /// Seed of the sensors' random errors. The same world, settings and seed give the same
     /// trajectory, bit for bit. Default 0.
     pub seed: u64,
+    /// How far the wheel joints' axes may lag the chassis heading, rad. `None` (default): the
+    /// joints are re-anchored at the mid-step heading every step, as every figure of this crate
+    /// is measured. `Some(t)`: only when the wheel targets change or the heading has turned more
+    /// than `t` since they were anchored. That spares Rapier most of its per-step joint rebuild
+    /// (with `1e-3` the step's cost over Rapier's bare step falls from about 1.35–1.4 × to about
+    /// 1.1–1.25 ×) and changes trajectories: by a few ms for the paper's navigator, while the
+    /// robust navigator's discrete decisions fork them (README, Speed).
+    pub wheel_axes_tolerance: Option<f64>,
 }
 
 impl Default for SimConfig {
@@ -93,6 +101,7 @@ impl Default for SimConfig {
             noise: None,
             noise_scale: 1.0,
             seed: 0,
+            wheel_axes_tolerance: None,
         }
     }
 }
@@ -119,6 +128,9 @@ pub enum SimError {
         /// The control period, s.
         period: f64,
     },
+    /// The wheel axes' tolerance is negative or not finite.
+    #[error("the wheel axes' tolerance must be finite and >= 0 rad, got {0}")]
+    WheelAxesTolerance(f64),
 }
 
 /// Ground truth of the robot.
