@@ -7,7 +7,7 @@
 //! convex), found by casting the two edge rays. Exact for the convex parts every obstacle is made
 //! of.
 
-use rapier2d::parry::bounding_volume::Aabb;
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::query::Ray;
 use rapier2d::prelude::{Collider, Real, Vector};
 
@@ -17,8 +17,6 @@ pub use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, MAX_RANGE, MIN_RANGE, RING_R
 #[derive(Clone, Copy, Debug)]
 pub struct SonarRay {
     pub origin: Vector,
-    /// Direction of the cone's axis, world frame, rad.
-    pub angle: Real,
     /// Unit vectors along the axis and the cone's two edges, and the cosine of the half cone:
     /// taken once per sweep instead of once per candidate obstacle.
     axis: Vector,
@@ -33,7 +31,6 @@ pub fn sonar_rays(position: Vector, heading: Real) -> [SonarRay; 9] {
         let angle = heading + (a as Real).to_radians();
         SonarRay {
             origin: position + Vector::new(angle.cos(), angle.sin()) * RING_RADIUS as Real,
-            angle,
             axis: dir(angle),
             edges: [dir(angle - half), dir(angle + half)],
             cos_half: half.cos(),
@@ -74,25 +71,35 @@ impl SonarRay {
 }
 
 /// Bounding box of a sensor's cone out to the maximum range: the broad-phase query of a sweep.
+/// A box a little too large only admits a candidate that cannot echo (the cone's points, its edge
+/// rays included, all lie within the exact box), so the box is taken generously: the arc's
+/// bulges are tested against the axis with room to spare, and the box is loosened by 1 mm, which
+/// also covers the f32 rounding of the points.
 pub fn sector_aabb(s: &SonarRay) -> Aabb {
-    let (half, range) = (half_cone(), MAX_RANGE as Real);
+    let range = MAX_RANGE as Real;
     let mut lo = s.origin;
     let mut hi = s.origin;
     let mut add = |p: Vector| {
         lo = lo.min(p);
         hi = hi.max(p);
     };
-    add(s.origin + dir(s.angle - half) * range);
-    add(s.origin + dir(s.angle + half) * range);
+    add(s.origin + s.edges[0] * range);
+    add(s.origin + s.edges[1] * range);
     // The arc bulges past its end points where it crosses a coordinate axis direction.
-    for k in -4..=4 {
-        let a = k as Real * std::f32::consts::FRAC_PI_2;
-        if (crate::world::wrap_angle((a - s.angle) as f64).abs() as Real) <= half {
-            add(s.origin + dir(a) * range);
+    for d in [Vector::X, Vector::Y, Vector::NEG_X, Vector::NEG_Y] {
+        if s.axis.dot(d) >= s.cos_half - ARC_MARGIN {
+            add(s.origin + d * range);
         }
     }
-    Aabb::new(lo, hi)
+    Aabb::new(lo, hi).loosened(BOX_MARGIN)
 }
+
+/// Room in the cosine test of an axis direction against the half cone (about 0.5 mrad for the
+/// 25° cone), far more than the test's f32 rounding.
+const ARC_MARGIN: Real = 1e-4;
+
+/// How much a sector's box is loosened, m.
+const BOX_MARGIN: Real = 1e-3;
 
 /// The reading of one sonar, accumulated over candidate colliders: the nearest obstacle point
 /// in its cone, clamped to [`MIN_RANGE`, `MAX_RANGE`]; `MAX_RANGE` when nothing is in range.
@@ -195,5 +202,39 @@ mod tests {
         // Within the margin of an edge counts as seen: the test must never miss an echo.
         let edge_y: Real = 12.5f32.to_radians().tan(); // the left edge, 1 m ahead of the sensor
         assert!(front.may_see(&boxed(o.x + 1.0, edge_y + 0.5 * CONE_MARGIN, o.x + 1.0, edge_y + 0.1)));
+    }
+
+    #[test]
+    fn a_sector_box_holds_its_whole_cone_and_little_more() {
+        // Headings every 0.1°, so that cones' edges fall on and near the coordinate axes too.
+        let position = Vector::new(3.0, -2.0);
+        for h in 0..3600 {
+            let heading = (h as f64 / 10.0).to_radians();
+            for (ray, a) in sonar_rays(position, heading as Real).iter().zip(ANGLES_DEG) {
+                let b = sector_aabb(ray);
+                let axis = heading + a.to_radians();
+                let half = (CONE_DEG / 2.0).to_radians();
+                // The exact box of the cone, in f64: the sensor, the arc's ends and its bulges.
+                let (o, r) = ((ray.origin.x as f64, ray.origin.y as f64), MAX_RANGE);
+                let (mut lo, mut hi) = (o, o);
+                for k in 0..=1000 {
+                    let t = axis - half + 2.0 * half * k as f64 / 1000.0;
+                    let p = (o.0 + r * t.cos(), o.1 + r * t.sin());
+                    assert!(
+                        b.contains_local_point(Vector::new(p.0 as Real, p.1 as Real)),
+                        "heading {heading}, sonar {a}°: {p:?} outside {b:?}"
+                    );
+                    (lo, hi) = ((lo.0.min(p.0), lo.1.min(p.1)), (hi.0.max(p.0), hi.1.max(p.1)));
+                }
+                let slack = [
+                    b.mins.x as f64 - lo.0,
+                    b.mins.y as f64 - lo.1,
+                    hi.0 - b.maxs.x as f64,
+                    hi.1 - b.maxs.y as f64,
+                ];
+                // 1 mm loosening, and at most the bulge of an arc 0.5 mrad wider than the cone.
+                assert!(slack.iter().all(|s| *s > -2.5e-3), "heading {heading}, sonar {a}°: {slack:?}");
+            }
+        }
     }
 }
