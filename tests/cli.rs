@@ -107,3 +107,22 @@ fn train_and_prune_write_files_that_load_back() {
     let (ok, _, err) = nfnav(&["train", "--data", bad.to_str().unwrap(), "-o", tuned.to_str().unwrap()], "");
     assert!(!ok && err.contains("bad.csv:4") && err.contains("d_left_m"), "{err}");
 }
+
+#[test]
+fn the_wheel_axes_tolerance_reaches_the_simulation_and_a_bad_one_is_refused() {
+    // Fig 14's moving target: the robot turns from the start.
+    let world = repo("worlds/target_line.ron");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", world.to_str().unwrap(), "--time-limit", "30", "--json"];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = nfnav(&args, "");
+        assert!(ok, "{err}");
+        let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+        json["path_length_m"].as_f64().unwrap()
+    };
+    let (exact, lazy) = (run(&[]), run(&["--wheel-axes-tolerance", "0.001"]));
+    // 30 s of driving: the same path within 1 mm a metre, but not the same to the bit.
+    assert!(exact > 2.0 && (lazy / exact - 1.0).abs() < 1e-3 && lazy != exact, "{exact} vs {lazy}");
+    let (ok, _, err) = nfnav(&["run", world.to_str().unwrap(), "--wheel-axes-tolerance", "-0.1"], "");
+    assert!(!ok && err.contains("wheel axes' tolerance") && err.contains("-0.1"), "{err}");
+}
