@@ -82,9 +82,10 @@ pub struct SimConfig {
     /// joints are re-anchored at the mid-step heading every step, as every figure of this crate
     /// is measured. `Some(t)`: only when the wheel targets change or the heading has turned more
     /// than `t` since they were anchored. That spares Rapier most of its per-step joint rebuild
-    /// (with `1e-3` the step's cost over Rapier's bare step falls from about 1.35–1.4 × to about
-    /// 1.1–1.25 ×) and changes trajectories: by a few ms for the paper's navigator, while the
-    /// robust navigator's discrete decisions fork them (README, Speed).
+    /// (with `1e-3` the step's cost over Rapier's bare step falls from about 1.3 × to about
+    /// 1.1–1.2 × in the benchmark worlds) and changes trajectories: slightly for the paper's
+    /// navigator (episode times 0.00 s apart at the median, 3.1 s at most, in 142 episodes),
+    /// while the robust navigator's discrete decisions fork them (README, Speed).
     pub wheel_axes_tolerance: Option<f64>,
 }
 
