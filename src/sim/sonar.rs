@@ -29,9 +29,10 @@ pub fn sonar_rays(position: Vector, heading: Real) -> [SonarRay; 9] {
     let half = half_cone();
     ANGLES_DEG.map(|a| {
         let angle = heading + (a as Real).to_radians();
+        let axis = dir(angle);
         SonarRay {
-            origin: position + Vector::new(angle.cos(), angle.sin()) * RING_RADIUS as Real,
-            axis: dir(angle),
+            origin: position + axis * RING_RADIUS as Real,
+            axis,
             edges: [dir(angle - half), dir(angle + half)],
             cos_half: half.cos(),
         }
