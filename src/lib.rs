@@ -3,6 +3,39 @@
 //! The neurofuzzy mobile-robot navigation controller of Zhu & Yang ("Neurofuzzy-Based Approach
 //! to Mobile Robot Navigation in Unknown Environments"), with the pieces around it.
 //!
+//! The controller maps the three sonar groups' distances, the target's bearing and the robot's
+//! speed (SI units) to the two wheels' accelerations:
+//!
+//! ```
+//! use neurofuzzy_nav::fuzzy::{Controller, Inputs};
+//! let controller = Controller::default(); // paper_tuned, all 48 rules
+//! let a = controller.infer(&Inputs { d_left: 2.55, d_front: 0.3, d_right: 2.55, target_bearing: 0.0, speed: 0.0 });
+//! assert!(a.right > a.left); // a wall ahead: the mandatory left turn
+//! ```
+//!
+//! The same controller as a navigator in the simulator, on the paper's U-trap (Fig 12):
+//!
+//! ```
+//! use std::path::Path;
+//! use neurofuzzy_nav::controllers::{self, Choice};
+//! use neurofuzzy_nav::ron_file::RonFile;
+//! use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+//! use neurofuzzy_nav::world::World;
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let world = World::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/u_trap.ron")))?;
+//! let mut navigator = controllers::build(&Choice::named("paper"))?;
+//! let mut sim = Simulation::new(&world, SimConfig::default())?;
+//! let outcome = sim.run(&mut [navigator.as_mut() as &mut dyn Plugin]);
+//! assert!(outcome.reached && outcome.collisions == 0);
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! The README and `docs/` of the repository say what each part is for and what it measured;
+//! `nfnav`, the crate's binary, runs worlds, benchmarks and the learning tools from the command
+//! line.
+//!
 //! The pure core (no physics; usable on a real robot):
 //! - [`fuzzy`]: the controller (membership functions, Table I, eq 15/20 parameters, inference,
 //!   FLL export).
@@ -46,7 +79,7 @@
 //! written out for other programs (JSON records, CSV columns) carry their unit (`time_s`,
 //! `path_length_m`).
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod barn;
 pub mod baselines;

@@ -163,7 +163,7 @@ impl Controller {
     /// Many inferences at once (SI), each bit-identical to [`Controller::infer`]. `out` must be
     /// as long as `inputs`.
     ///
-    /// Inputs go in blocks of [`LANES`]: every rule is fired for the whole block, each input in
+    /// Inputs go in blocks of four (`LANES`): every rule is fired for the whole block, each input in
     /// its own lane summing over the rules in the same order as one inference does. The lanes
     /// are independent, so their sums run side by side (vector instructions) instead of waiting
     /// on one chain of 48 additions.
