@@ -310,7 +310,8 @@ fn shards_and_threads_give_the_same_records_and_summaries() {
     assert!(ok, "{err}");
     assert_eq!(merged, one);
     let (ok, _, err) = summarize(&["s0.jsonl", "s1.jsonl"]);
-    assert!(!ok && err.contains("missing"), "{err}");
+    assert!(!ok && err.contains("2 of 8 episodes are missing"), "{err}");
+    assert!(err.contains("from shard 2/3 (all 2 of its episodes)"), "which shard: {err}");
     let (ok, _, err) = summarize(&["s0.jsonl", "s0.jsonl", "s1.jsonl", "s2.jsonl"]);
     assert!(!ok && err.contains("more than once"), "{err}");
     // An interrupted run's partial last line is left out, not an error.
@@ -404,4 +405,158 @@ fn the_slurm_and_kubernetes_scripts_shard_and_merge() {
         script("deploy/k8s/shard.sh", &env, &k8s, &[suite.to_str().unwrap()]);
     }
     assert_eq!(script("deploy/k8s/summarize.sh", &[], &k8s, &[]), whole);
+}
+
+/// The open and post worlds of [`small_suite`] only: every episode runs (none is an error).
+fn runnable_suite(dir: &Path) -> String {
+    small_suite(dir);
+    std::fs::remove_file(dir.join("c_walled.ron")).unwrap();
+    std::fs::remove_file(dir.join("d_broken.ron")).unwrap();
+    dir.to_str().unwrap().to_string()
+}
+
+/// A bench killed mid-run (and mid-line) and resumed ends with the records and summary of an
+/// uninterrupted run, keeping what was written and running only the rest.
+#[test]
+fn a_killed_bench_resumes_to_the_uninterrupted_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let suite_dir = dir.path().join("suite");
+    std::fs::create_dir(&suite_dir).unwrap();
+    let suite = runnable_suite(&suite_dir);
+    let args = |out: &Path| -> Vec<String> {
+        ["bench", &suite, "--seeds", "6", "--jobs", "1", "--out", out.to_str().unwrap()]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let whole_file = dir.path().join("whole.jsonl");
+    let whole_args = args(&whole_file);
+    let (ok, whole, err) = nfnav(&whole_args.iter().map(String::as_str).collect::<Vec<_>>(), "");
+    assert!(ok, "{err}");
+    let whole_records = records(&whole_file);
+    assert_eq!(whole_records.len(), 12, "2 worlds × 6 seeds");
+
+    // Killed once some, but not all, episodes are written.
+    let file = dir.path().join("cut.jsonl");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_nfnav"))
+        .args(args(&file))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let lines = |f: &Path| std::fs::read_to_string(f).map_or(0, |t| t.lines().count());
+    while lines(&file) < 3 {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be killed");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let kept = std::fs::read_to_string(&file).unwrap();
+    let written = kept.lines().count();
+    assert!((3..12).contains(&written), "killed mid-run: {written} of 12 written");
+    // As if killed in the middle of writing the next line.
+    let unfinished = &whole_records[written].to_json_line().unwrap()[..40];
+    std::fs::write(&file, format!("{kept}{unfinished}")).unwrap();
+
+    let mut resumed_args = args(&file);
+    resumed_args.push("--resume".into());
+    let (ok, resumed, err) = nfnav(&resumed_args.iter().map(String::as_str).collect::<Vec<_>>(), "");
+    assert!(ok, "{err}");
+    assert!(err.contains(&format!("cut.jsonl:{}: an unfinished last line", written + 1)), "{err}");
+    assert_eq!(resumed, whole, "the printed summary covers every episode");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.starts_with(&kept), "what was written is kept as it was");
+    assert_eq!(text.lines().count(), 12);
+    assert_eq!(comparable(records(&file)), comparable(whole_records));
+    let (ok, summary, err) = nfnav(&["bench", "summarize", file.to_str().unwrap()], "");
+    assert!(ok && summary == whole, "{err}");
+
+    // Resuming a finished run runs nothing and changes nothing.
+    let (ok, again, err) = nfnav(&resumed_args.iter().map(String::as_str).collect::<Vec<_>>(), "");
+    assert!(ok && again == whole, "{err}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), text);
+}
+
+#[test]
+fn resuming_refuses_another_runs_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let suite = runnable_suite(dir.path());
+    let file = dir.path().join("r.jsonl");
+    let f = file.to_str().unwrap();
+    let (ok, _, err) = nfnav(&["bench", &suite, "--out", f], "");
+    assert!(ok, "{err}");
+    let before = std::fs::read_to_string(&file).unwrap();
+    for (extra, why) in [
+        (&["--controller", "vfh"][..], "a record of navigator `paper"),
+        (&["--seeds", "2"][..], "a record of a benchmark of 2 episodes, this one has 4"),
+        (&["--seed", "7"][..], "a_open.ron of suite"),
+        (&["--shard", "1/2"][..], "episode 0 is not one of shard 1/2's"),
+    ] {
+        let mut args = vec!["bench", &suite, "--out", f, "--resume"];
+        args.extend_from_slice(extra);
+        let (ok, _, err) = nfnav(&args, "");
+        assert!(!ok && err.contains(&format!("{f}:1: ")) && err.contains(why), "{extra:?}: {err}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), before, "left as it was");
+    }
+    // A damaged line that is not the last is not an interrupted run.
+    std::fs::write(&file, format!("{{\"suite\": 1}}\n{before}")).unwrap();
+    let (ok, _, err) = nfnav(&["bench", &suite, "--out", f, "--resume"], "");
+    assert!(!ok && err.contains(&format!("{f}:1:")) && err.contains("not a benchmark record"), "{err}");
+    let (ok, _, err) = nfnav(&["bench", &suite, "--resume"], "");
+    assert!(!ok && err.contains("--out"), "--resume needs a file: {err}");
+}
+
+/// A job array with more tasks than episodes: the extra tasks succeed and write nothing, and
+/// the files that were written still merge into the whole run.
+#[test]
+fn a_shard_without_episodes_succeeds_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let suite_dir = dir.path().join("suite");
+    std::fs::create_dir(&suite_dir).unwrap();
+    let suite = runnable_suite(&suite_dir);
+    let (_, whole, _) = nfnav(&["bench", &suite], "");
+    let mut files = Vec::new();
+    for i in 0..4 {
+        let file = dir.path().join(format!("shard_{i}.jsonl"));
+        let shard = format!("{i}/4");
+        let (ok, _, err) = nfnav(&["bench", &suite, "--shard", &shard, "--out", file.to_str().unwrap()], "");
+        assert!(ok, "{shard}: {err}");
+        if i < 2 {
+            files.push(file.to_str().unwrap().to_string());
+        } else {
+            assert!(err.contains(&format!("shard {shard} of 2 episodes has none to run")), "{err}");
+            assert!(!file.exists(), "{shard} wrote a file");
+        }
+    }
+    let mut args = vec!["bench", "summarize"];
+    args.extend(files.iter().map(String::as_str));
+    let (ok, merged, err) = nfnav(&args, "");
+    assert!(ok && merged == whole, "{err}");
+}
+
+#[test]
+fn a_dry_run_counts_the_episodes_and_runs_none() {
+    let dir = tempfile::tempdir().unwrap();
+    small_suite(dir.path());
+    let suite = dir.path().to_str().unwrap();
+    let file = dir.path().join("r.jsonl");
+    let f = file.to_str().unwrap();
+    let (ok, out, err) =
+        nfnav(&["bench", suite, "--seeds", "3", "--shard", "1/2", "--out", f, "--dry-run"], "");
+    assert!(ok, "{err}");
+    let name = dir.path().file_name().unwrap().to_str().unwrap();
+    assert_eq!(out, format!("12 episodes: {name} (4 worlds), 3 seeds each\nshard 1/2: 6 episodes to run\n"));
+    assert!(err.contains("d_broken.ron: ") && err.contains("would end in an error"), "{err}");
+    assert!(!file.exists(), "a dry run writes nothing");
+    // With --resume it counts what is recorded.
+    let (ok, _, err) = nfnav(&["bench", suite, "--shard", "0/2", "--out", f], "");
+    assert!(ok, "{err}");
+    let (ok, out, err) = nfnav(&["bench", suite, "--shard", "0/2", "--out", f, "--resume", "--dry-run"], "");
+    assert!(ok, "{err}");
+    assert_eq!(
+        out.lines().nth(1),
+        Some(format!("shard 0/2: 2 episodes, 2 recorded in {f}, 0 to run").as_str())
+    );
+    let (ok, _, err) = nfnav(&["bench", "no/such/suite", "--dry-run"], "");
+    assert!(!ok && err.contains("no/such/suite"), "a dry run checks the suites: {err}");
 }

@@ -13,14 +13,18 @@
 //! success disc ([`crate::planner`]); path ratio = travelled / optimal over successes; BARN
 //! score = success · OT / clip(AT, 2·OT, 8·OT) with OT = optimal / 0.15 m/s.
 
+mod lines;
 mod record;
+mod resume;
 mod summary;
 
 use std::panic::AssertUnwindSafe;
 use std::sync::OnceLock;
 use std::time::Instant;
 
+pub use lines::{LinesError, RecordLines, read_record_lines};
 pub use record::{Failure, Record, Status};
+pub use resume::{ResumeError, recorded};
 pub use summary::{MergeError, Summary, SummaryRow, check_complete, wilson_interval};
 
 use crate::planner::{self, Plan, PlanError, PlannerConfig};

@@ -5,7 +5,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use super::{Failure, Record, Status};
+use super::{Failure, Record, Shard, Status};
 
 /// One line of the summary table.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,7 +230,8 @@ pub enum MergeError {
     },
     /// Episodes are missing.
     #[error(
-        "navigator `{label}`: {missing} of {total} episodes are missing (the first: {first:?}): a shard is missing or was interrupted"
+        "navigator `{label}`: {missing} of {total} episodes are missing (the first: {first:?}){}: a shard is missing or was interrupted",
+        shards_missing(shards, *shard_count)
     )]
     Missing {
         /// The navigator's name.
@@ -241,6 +242,10 @@ pub enum MergeError {
         total: usize,
         /// The first missing indices.
         first: Vec<usize>,
+        /// The shard count the records were run with, when they agree on one.
+        shard_count: Option<u32>,
+        /// The shards with missing episodes: (index, missing, episodes of that shard).
+        shards: Vec<(u32, usize, usize)>,
     },
     /// The records come from different benchmarks.
     #[error(
@@ -271,16 +276,51 @@ pub fn check_complete(records: &[Record]) -> Result<(), MergeError> {
     }
     for (label, (total, set)) in seen {
         if set.len() != total {
-            let first: Vec<usize> = (0..total).filter(|i| !set.contains(i)).take(5).collect();
+            let missing: Vec<usize> = (0..total).filter(|i| !set.contains(i)).collect();
+            // Which shards they belong to, when the records agree on how the run was split.
+            let mut counts = records
+                .iter()
+                .filter(|r| r.label == label)
+                .map(|r| r.shard.parse::<Shard>().map(|s| s.count).ok());
+            let first_count = counts.next().flatten();
+            let shard_count = first_count.filter(|&n| counts.all(|c| c == Some(n)));
+            let shards = shard_count.map_or_else(Vec::new, |n| {
+                let n = n as usize;
+                (0..n)
+                    .filter_map(|i| {
+                        let lost = missing.iter().filter(|&&e| e % n == i).count();
+                        let of = (0..total).filter(|e| e % n == i).count();
+                        (lost > 0).then_some((i as u32, lost, of))
+                    })
+                    .collect()
+            });
             return Err(MergeError::Missing {
                 label: label.to_string(),
-                missing: total - set.len(),
+                missing: missing.len(),
                 total,
-                first,
+                first: missing.into_iter().take(5).collect(),
+                shard_count,
+                shards,
             });
         }
     }
     Ok(())
+}
+
+/// ", from shards 1/3 (all 2 of its episodes), 2/3 (1 of 2)" for the missing-episodes message.
+fn shards_missing(shards: &[(u32, usize, usize)], count: Option<u32>) -> String {
+    let Some(n) = count else { return String::new() };
+    let each: Vec<String> = shards
+        .iter()
+        .map(|&(i, lost, of)| {
+            if lost == of {
+                format!("{i}/{n} (all {of} of its episodes)")
+            } else {
+                format!("{i}/{n} ({lost} of {of})")
+            }
+        })
+        .collect();
+    format!(", from shard{} {}", if each.len() == 1 { "" } else { "s" }, each.join(", "))
 }
 
 #[cfg(test)]

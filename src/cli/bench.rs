@@ -1,13 +1,14 @@
 //! `nfnav bench SUITE…`: every episode of some suites in parallel, one JSON line each, and a
 //! summary; `nfnav bench summarize FILE…`: the summary of saved lines, merging shards.
 
-use std::fs::File;
-use std::io::{BufRead, IsTerminal, Write};
-use std::path::PathBuf;
+use std::collections::HashSet;
+use std::fs::{File, OpenOptions};
+use std::io::{IsTerminal, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
 
 use clap::Subcommand;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use neurofuzzy_nav::bench::{self, BenchConfig, Record, Shard, Status, Summary};
+use neurofuzzy_nav::bench::{self, BenchConfig, Record, RecordLines, Shard, Status, Summary};
 use neurofuzzy_nav::controllers;
 use neurofuzzy_nav::planner::PlannerConfig;
 use neurofuzzy_nav::sim::Plugin;
@@ -59,6 +60,14 @@ struct RunArgs {
     /// Write one JSON line per episode here, each flushed as it is written.
     #[arg(long, value_name = "FILE.jsonl")]
     out: Option<PathBuf>,
+    /// Continue the run that wrote `--out`: keep its records, run only the episodes it lacks and
+    /// append them (an unfinished last line is cut off and its episode run again).
+    #[arg(long, requires = "out")]
+    resume: bool,
+    /// Load and check every suite and world, say how many episodes the run and the shard have
+    /// (and, with `--resume`, how many are already recorded), and run none.
+    #[arg(long)]
+    dry_run: bool,
     /// Name of this navigator configuration in summaries (default: made from the settings).
     #[arg(long)]
     label: Option<String>,
@@ -83,17 +92,10 @@ fn bench(args: RunArgs) -> CliResult {
     // Everything that can be wrong is found before the first episode runs.
     let choice = args.nav.choice()?;
     let suites = args.suites.iter().map(|p| Suite::load(p)).collect::<Result<Vec<_>, _>>()?;
-    let mut out = match &args.out {
-        Some(path) => Some(File::create(path).map_err(|e| format!("{}: cannot write: {e}", path.display()))?),
-        None => None,
-    };
     let plans = bench::Plans::for_suites(&suites);
     let all = bench::episodes(&suites, &plans, args.seeds, args.seed);
     let episodes_total = all.len();
     let episodes = bench::shard(all, args.shard);
-    if episodes.is_empty() {
-        return Err(format!("shard {} of {episodes_total} episodes has none to run", args.shard).into());
-    }
     let mut sim = args.nav.sim_config()?;
     sim.stop_at_contact = true;
     let config = BenchConfig {
@@ -103,6 +105,49 @@ fn bench(args: RunArgs) -> CliResult {
         settings: args.nav.settings(),
         episodes_total,
         shard: args.shard,
+    };
+    // What an interrupted run of the same shard already wrote.
+    let resumed = match &args.out {
+        Some(path) if args.resume && path.exists() => {
+            let lines = bench::read_record_lines(path)?;
+            let done = bench::recorded(path, &lines, &episodes, &config)?;
+            Some((lines, done))
+        }
+        _ => None,
+    };
+    let done = resumed.as_ref().map_or(&[][..], |(_, done)| done.as_slice());
+    if let (Some(path), Some(_)) = (&args.out, &resumed) {
+        eprintln!(
+            "nfnav bench: {}: {} of shard {}'s {} episodes recorded already, running the rest",
+            path.display(),
+            done.len(),
+            args.shard,
+            episodes.len()
+        );
+    }
+    let todo: Vec<_> = {
+        let recorded: HashSet<usize> = done.iter().map(|r| r.episode).collect();
+        episodes.iter().filter(|e| !recorded.contains(&e.index)).copied().collect()
+    };
+    if args.dry_run {
+        print_plan(&args, &suites, &episodes, done.len(), todo.len());
+        return Ok(());
+    }
+    if episodes.is_empty() {
+        // A job array may have more tasks than the benchmark has episodes: those have nothing
+        // to do, which is not a failure (the merge checks that every episode is there).
+        eprintln!(
+            "nfnav bench: shard {} of {episodes_total} episodes has none to run; nothing written",
+            args.shard
+        );
+        return Ok(());
+    }
+    let mut out = match (&args.out, &resumed) {
+        (Some(path), Some((lines, _))) => Some(append_after(path, lines)?),
+        (Some(path), None) => {
+            Some(File::create(path).map_err(|e| format!("{}: cannot write: {e}", path.display()))?)
+        }
+        (None, _) => None,
     };
     let factory = |_seed: u64| -> Result<Vec<Box<dyn Plugin>>, String> {
         let driver: Box<dyn Plugin> = controllers::build(&choice).map_err(|e| e.to_string())?;
@@ -121,8 +166,12 @@ fn bench(args: RunArgs) -> CliResult {
             .progress_chars("=> "),
     );
     let mut counts = [0usize; 4];
+    for r in done {
+        counts[r.status as usize] += 1;
+    }
+    bar.inc(done.len() as u64);
     let mut write_error: Option<String> = None;
-    let records = bench::run(&episodes, &config, jobs, &factory, |r| {
+    let new = bench::run(&todo, &config, jobs, &factory, |r| {
         counts[r.status as usize] += 1;
         bar.inc(1);
         bar.set_message(format!(
@@ -148,6 +197,8 @@ fn bench(args: RunArgs) -> CliResult {
         )
         .into());
     }
+    let mut records: Vec<Record> = done.iter().cloned().chain(new).collect();
+    records.sort_by_key(|r| r.episode);
     for r in records.iter().filter(|r| r.status == Status::Error) {
         eprintln!("nfnav bench: {}: {}", r.world_id, r.error.as_deref().unwrap_or("error"));
     }
@@ -155,31 +206,62 @@ fn bench(args: RunArgs) -> CliResult {
     Ok(())
 }
 
+/// Opens a resumed run's file for appending after its last whole record, cutting off an
+/// unfinished last line (its episode runs again).
+fn append_after(path: &Path, lines: &RecordLines) -> Result<File, String> {
+    let fail = |e: std::io::Error| format!("{}: cannot resume: {e}", path.display());
+    let mut file = OpenOptions::new().read(true).write(true).open(path).map_err(fail)?;
+    if let Some(line) = lines.unfinished_line {
+        eprintln!(
+            "nfnav bench: {}:{line}: an unfinished last line (interrupted run) is run again",
+            path.display()
+        );
+        file.set_len(lines.whole_len).map_err(fail)?;
+    }
+    file.seek(SeekFrom::End(0)).map_err(fail)?;
+    if !lines.ends_with_newline {
+        file.write_all(b"\n").map_err(fail)?;
+    }
+    Ok(file)
+}
+
+/// `--dry-run`'s report: the episodes of the run and of the shard, and the worlds that could
+/// not run (on stderr, as the run would report them).
+fn print_plan(args: &RunArgs, suites: &[Suite], episodes: &[bench::Episode<'_>], done: usize, todo: usize) {
+    let total: usize = suites.iter().map(|s| s.worlds.len()).sum::<usize>() * args.seeds as usize;
+    let each: Vec<String> =
+        suites.iter().map(|s| format!("{} ({} worlds)", s.name, s.worlds.len())).collect();
+    let seeds = if args.seeds == 1 { "1 seed".to_string() } else { format!("{} seeds", args.seeds) };
+    println!("{total} episodes: {}, {seeds} each", each.join(", "));
+    match (&args.out, args.resume) {
+        (Some(path), true) => println!(
+            "shard {}: {} episodes, {done} recorded in {}, {todo} to run",
+            args.shard,
+            episodes.len(),
+            path.display()
+        ),
+        _ => println!("shard {}: {} episodes to run", args.shard, episodes.len()),
+    }
+    for s in suites {
+        for w in &s.worlds {
+            if let Err(e) = &w.world {
+                eprintln!("nfnav bench: {}: {e} (this world's episodes would end in an error)", w.id);
+            }
+        }
+    }
+}
+
 fn summarize(files: &[PathBuf], allow_partial: bool) -> CliResult {
     let mut records = Vec::new();
     for path in files {
-        let file = File::open(path).map_err(|e| format!("{}: cannot read file: {e}", path.display()))?;
-        let lines: Vec<String> = std::io::BufReader::new(file)
-            .lines()
-            .collect::<Result<_, _>>()
-            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        for (i, line) in lines.iter().enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            match serde_json::from_str::<Record>(line) {
-                Ok(r) => records.push(r),
-                // An interrupted run may end in a partial line; anything else is damage.
-                Err(e) if i + 1 == lines.len() && e.is_eof() => {
-                    eprintln!(
-                        "nfnav: {}:{}: an incomplete last line (interrupted run?) is left out",
-                        path.display(),
-                        i + 1
-                    )
-                }
-                Err(e) => return Err(format!("{}:{}:{}: {e}", path.display(), i + 1, e.column()).into()),
-            }
+        let lines = bench::read_record_lines(path)?;
+        if let Some(line) = lines.unfinished_line {
+            eprintln!(
+                "nfnav: {}:{line}: an incomplete last line (interrupted run?) is left out",
+                path.display()
+            );
         }
+        records.extend(lines.records.into_iter().map(|(_, r)| r));
     }
     if records.is_empty() {
         return Err("no records in the files".into());
