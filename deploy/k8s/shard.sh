@@ -3,7 +3,7 @@
 # results volume. SHARDS must equal the Job's `completions`.
 set -eu
 : "${JOB_COMPLETION_INDEX:?run in an Indexed Job}"
-: "${SHARDS:?set SHARDS to the Job's completions}"
+: "${SHARDS:?set SHARDS to the completions of the Job}"
 nfnav=${NFNAV:-nfnav}
 out=${RESULTS:-/results}
 mkdir -p "$out"
