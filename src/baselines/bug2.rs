@@ -63,23 +63,52 @@ impl Default for Bug2Config {
     }
 }
 
+/// Where a boundary following started and how far it has gone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Boundary {
+    /// Where the obstacle was hit.
+    pub hit: Point,
+    /// The hit point's distance to the target.
+    pub hit_distance: f64,
+    /// Path travelled since the hit, m.
+    pub travelled: f64,
+    /// No leave is tried again before this much path since the hit (one try per M-line
+    /// crossing), m.
+    pub next_try: f64,
+}
+
 /// What Bug2 is doing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Mode {
     /// Heading along the M-line for the target.
     ToGoal,
     /// Round an obstacle from the hit point.
-    Follow {
-        /// Where the obstacle was hit.
-        hit: Point,
-        /// The hit point's distance to the target.
-        hit_distance: f64,
-        /// Path travelled since the hit, m.
-        travelled: f64,
+    Follow(Boundary),
+    /// At an M-line point nearer than H with the target outside the sonars' view: turning on
+    /// the spot to face it and see whether the way there is free.
+    Facing {
+        /// The boundary being followed.
+        boundary: Boundary,
+        /// The heading to turn back to if it is not.
+        back_to: f64,
+    },
+    /// The way to the target was blocked: turning back to the boundary's heading.
+    Resuming {
+        /// The boundary being followed.
+        boundary: Boundary,
+        /// The heading the following was left at.
+        heading: f64,
     },
     /// The hit point came back: the target cannot be reached.
     Unreachable,
 }
+
+/// Within this of the target's bearing (or of the heading to resume) a turn on the spot is
+/// done, rad.
+const FACED: f64 = 0.15;
+/// Targets within this bearing are in the front sonars' view (their cones reach about ±92°;
+/// the reading towards a bearing is the nearest sonar's), rad.
+const IN_VIEW: f64 = 1.05;
 
 /// The Bug2 controller.
 pub struct Bug2 {
@@ -134,37 +163,82 @@ impl Bug2 {
         if bearing.abs() > 90f64.to_radians() { 0.0 } else { sonar[i] }
     }
 
+    /// Whether the way towards the target (at `bearing`, `distance` away) is free of echoes.
+    fn way_free(&self, sonar: &[f64; 9], bearing: f64, distance: f64) -> bool {
+        let reading = Self::reading_towards(sonar, bearing);
+        reading > self.config.hit_distance * 1.5 || reading > distance
+    }
+
+    /// A turn on the spot towards `bearing` (robot frame).
+    fn turn_towards(bearing: f64) -> (f64, f64) {
+        (0.0, (MAX_TURN_RATE * 0.5).copysign(bearing))
+    }
+
     /// The period's `(v, ω)`.
     fn decide(&mut self, position: Point, heading: f64, target: Point, sonar: &[f64; 9]) -> (f64, f64) {
         let c = self.config;
         let (start, goal) = *self.line.get_or_insert((position, target));
         let step = self.last_position.replace(position).map_or(0.0, |p| p.distance(position));
         let bearing = wrap_angle((target - position).angle() - heading);
+        let distance = position.distance(goal);
         let front = sonar[3].min(sonar[4]).min(sonar[5]);
+        let to_goal = (c.goal_gain * bearing).clamp(-MAX_TURN_RATE, MAX_TURN_RATE);
         match self.mode {
             Mode::Unreachable => (0.0, 0.0),
             Mode::ToGoal => {
                 if front < c.hit_distance {
                     self.hits += 1;
-                    self.mode =
-                        Mode::Follow { hit: position, hit_distance: position.distance(goal), travelled: 0.0 };
+                    self.mode = Mode::Follow(Boundary {
+                        hit: position,
+                        hit_distance: distance,
+                        travelled: 0.0,
+                        next_try: 0.0,
+                    });
                     return (0.0, MAX_TURN_RATE * 0.5);
                 }
                 let v = MAX_WHEEL_SPEED * bearing.cos().max(0.0) * (front / (2.0 * c.hit_distance)).min(1.0);
-                (v, (c.goal_gain * bearing).clamp(-MAX_TURN_RATE, MAX_TURN_RATE))
+                (v, to_goal)
             }
-            Mode::Follow { hit, hit_distance, travelled } => {
-                let travelled = travelled + step;
-                self.mode = Mode::Follow { hit, hit_distance, travelled };
-                let on_line = position.distance_to_segment(start, goal) < c.line_tolerance;
-                let nearer = position.distance(goal) < hit_distance - c.leave_margin;
-                let free = Self::reading_towards(sonar, bearing) > c.hit_distance * 1.5
-                    || position.distance(goal) < c.hit_distance;
-                if on_line && nearer && free && travelled > c.leave_margin {
-                    self.mode = Mode::ToGoal;
-                    return (0.0, (c.goal_gain * bearing).clamp(-MAX_TURN_RATE, MAX_TURN_RATE));
+            Mode::Facing { mut boundary, back_to } => {
+                if bearing.abs() > FACED {
+                    return Self::turn_towards(bearing);
                 }
-                if travelled > c.loop_length && position.distance(hit) < c.return_tolerance {
+                if self.way_free(sonar, bearing, distance) {
+                    self.mode = Mode::ToGoal;
+                    return (0.0, to_goal);
+                }
+                // Blocked here: follow on, and try again at the next crossing.
+                boundary.next_try = boundary.travelled + 2.0 * c.line_tolerance + c.leave_margin;
+                self.mode = Mode::Resuming { boundary, heading: back_to };
+                Self::turn_towards(wrap_angle(back_to - heading))
+            }
+            Mode::Resuming { boundary, heading: resume } => {
+                let left = wrap_angle(resume - heading);
+                if left.abs() > FACED {
+                    return Self::turn_towards(left);
+                }
+                self.mode = Mode::Follow(boundary);
+                (0.0, 0.0)
+            }
+            Mode::Follow(mut b) => {
+                b.travelled += step;
+                self.mode = Mode::Follow(b);
+                let on_line = position.distance_to_segment(start, goal) < c.line_tolerance;
+                let nearer = distance < b.hit_distance - c.leave_margin;
+                if on_line && nearer && b.travelled > c.leave_margin && b.travelled >= b.next_try {
+                    if bearing.abs() > IN_VIEW {
+                        // The sonars cannot tell whether the way is free: look.
+                        self.mode = Mode::Facing { boundary: b, back_to: heading };
+                        return Self::turn_towards(bearing);
+                    }
+                    if self.way_free(sonar, bearing, distance) {
+                        self.mode = Mode::ToGoal;
+                        return (0.0, to_goal);
+                    }
+                    b.next_try = b.travelled + 2.0 * c.line_tolerance + c.leave_margin;
+                    self.mode = Mode::Follow(b);
+                }
+                if b.travelled > c.loop_length && position.distance(b.hit) < c.return_tolerance {
                     self.mode = Mode::Unreachable;
                     return (0.0, 0.0);
                 }
@@ -224,7 +298,7 @@ mod tests {
         let mut wall = clear;
         wall[4] = 0.3;
         bug.decide(Point::new(1.0, 0.0), 0.0, goal, &wall);
-        assert!(matches!(bug.mode(), Mode::Follow { hit_distance, .. } if (hit_distance - 4.0).abs() < 1e-9));
+        assert!(matches!(bug.mode(), Mode::Follow(b) if (b.hit_distance - 4.0).abs() < 1e-9));
         // Round the boundary and back on the M-line 1 m nearer than H, the way free: leave.
         let mut side = clear;
         side[0] = 0.3;
@@ -240,5 +314,46 @@ mod tests {
             bug.decide(Point::new(p.0, p.1), 0.0, goal, &side);
         }
         assert!(bug.unreachable());
+    }
+
+    /// Back on the M-line with the target beside the robot (out of the sonars' view), Bug2
+    /// turns to face it; a free way is taken, a blocked one followed on, and not tried again
+    /// at the same crossing.
+    #[test]
+    fn a_target_out_of_view_is_looked_at_before_leaving() {
+        let goal = Point::new(5.0, 0.0);
+        let clear = [MAX_RANGE; 9];
+        let mut wall = clear;
+        wall[4] = 0.3;
+        let mut side = clear;
+        side[0] = 0.3;
+        let to_line = |blocked: bool| {
+            let mut bug = Bug2::new(Bug2Config::default());
+            bug.decide(Point::new(0.0, 0.0), 0.0, goal, &clear);
+            bug.decide(Point::new(1.0, 0.0), 0.0, goal, &wall);
+            bug.decide(Point::new(1.0, 1.0), 0.0, goal, &side);
+            bug.decide(Point::new(2.0, 1.0), 0.0, goal, &side);
+            // Heading south on the far side of the obstacle: the target is 90° to the left.
+            let heading = -std::f64::consts::FRAC_PI_2;
+            let (v, w) = bug.decide(Point::new(2.0, 0.02), heading, goal, &side);
+            assert!(matches!(bug.mode(), Mode::Facing { back_to, .. } if back_to == heading));
+            assert!(v == 0.0 && w > 0.0, "turns left on the spot: {v} {w}");
+            // Still turning until it faces the target.
+            bug.decide(Point::new(2.0, 0.02), -0.5, goal, &side);
+            assert!(matches!(bug.mode(), Mode::Facing { .. }));
+            let ahead = if blocked { wall } else { clear };
+            bug.decide(Point::new(2.0, 0.02), 0.0, goal, &ahead);
+            bug
+        };
+        assert_eq!(to_line(false).mode(), Mode::ToGoal, "a free way is taken");
+        let mut bug = to_line(true);
+        assert!(matches!(bug.mode(), Mode::Resuming { .. }), "{:?}", bug.mode());
+        let (v, w) = bug.decide(Point::new(2.0, 0.02), -0.5, goal, &clear);
+        assert!(v == 0.0 && w < 0.0, "turns back right: {v} {w}");
+        bug.decide(Point::new(2.0, 0.02), -1.5, goal, &clear);
+        assert!(matches!(bug.mode(), Mode::Follow(_)), "{:?}", bug.mode());
+        // On along the line, still within the crossing: no second look.
+        bug.decide(Point::new(2.0, 0.0), -1.5, goal, &side);
+        assert!(matches!(bug.mode(), Mode::Follow(_)), "{:?}", bug.mode());
     }
 }
