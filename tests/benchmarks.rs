@@ -424,7 +424,7 @@ fn a_killed_bench_resumes_to_the_uninterrupted_result() {
     std::fs::create_dir(&suite_dir).unwrap();
     let suite = runnable_suite(&suite_dir);
     let args = |out: &Path| -> Vec<String> {
-        ["bench", &suite, "--seeds", "6", "--jobs", "1", "--out", out.to_str().unwrap()]
+        ["bench", &suite, "--seeds", "10", "--jobs", "1", "--out", out.to_str().unwrap()]
             .iter()
             .map(|s| s.to_string())
             .collect()
@@ -434,7 +434,7 @@ fn a_killed_bench_resumes_to_the_uninterrupted_result() {
     let (ok, whole, err) = nfnav(&whole_args.iter().map(String::as_str).collect::<Vec<_>>(), "");
     assert!(ok, "{err}");
     let whole_records = records(&whole_file);
-    assert_eq!(whole_records.len(), 12, "2 worlds × 6 seeds");
+    assert_eq!(whole_records.len(), 20, "2 worlds × 10 seeds");
 
     // Killed once some, but not all, episodes are written.
     let file = dir.path().join("cut.jsonl");
@@ -453,7 +453,7 @@ fn a_killed_bench_resumes_to_the_uninterrupted_result() {
     child.wait().unwrap();
     let kept = std::fs::read_to_string(&file).unwrap();
     let written = kept.lines().count();
-    assert!((3..12).contains(&written), "killed mid-run: {written} of 12 written");
+    assert!((3..20).contains(&written), "killed mid-run: {written} of 20 written");
     // As if killed in the middle of writing the next line.
     let unfinished = &whole_records[written].to_json_line().unwrap()[..40];
     std::fs::write(&file, format!("{kept}{unfinished}")).unwrap();
@@ -466,7 +466,7 @@ fn a_killed_bench_resumes_to_the_uninterrupted_result() {
     assert_eq!(resumed, whole, "the printed summary covers every episode");
     let text = std::fs::read_to_string(&file).unwrap();
     assert!(text.starts_with(&kept), "what was written is kept as it was");
-    assert_eq!(text.lines().count(), 12);
+    assert_eq!(text.lines().count(), 20);
     assert_eq!(comparable(records(&file)), comparable(whole_records));
     let (ok, summary, err) = nfnav(&["bench", "summarize", file.to_str().unwrap()], "");
     assert!(ok && summary == whole, "{err}");
@@ -490,7 +490,7 @@ fn resuming_refuses_another_runs_file() {
         (&["--controller", "vfh"][..], "a record of navigator `paper"),
         (&["--seeds", "2"][..], "a record of a benchmark of 2 episodes, this one has 4"),
         (&["--seed", "7"][..], "a_open.ron of suite"),
-        (&["--shard", "1/2"][..], "episode 0 is not one of shard 1/2's"),
+        (&["--shard", "1/2"][..], "a record of shard 0/1, this run is shard 1/2"),
     ] {
         let mut args = vec!["bench", &suite, "--out", f, "--resume"];
         args.extend_from_slice(extra);

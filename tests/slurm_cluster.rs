@@ -10,6 +10,7 @@
 
 mod support;
 
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::Instant;
@@ -157,7 +158,6 @@ fn a_slurm_array_merges_to_the_unsharded_run_and_reports_a_failed_shard() {
         ),
     )
     .unwrap();
-    use std::os::unix::fs::PermissionsExt;
     std::fs::set_permissions(&failing, std::fs::Permissions::from_mode(0o755)).unwrap();
     let (ok, said) = submit(&cluster, work.path(), &failing, 3, "results-failing");
     assert!(!ok, "a failed shard must fail the submission: {said}");
@@ -178,8 +178,19 @@ fn a_slurm_array_merges_to_the_unsharded_run_and_reports_a_failed_shard() {
     let failed = started.elapsed() - unsharded - up - merged;
 
     // Shard 0 of 2 requeued mid-run (as after a preemption): its second run resumes the file
-    // and the summary is still the unsharded run's.
-    let child = submit_started(&cluster, work.path(), &bin, 2, "results-requeued");
+    // and the summary is still the unsharded run's. Its first run is killed once it has written
+    // a record and then held, so that the requeue always finds it running.
+    let holding = work.path().join("holding-nfnav");
+    std::fs::write(
+        &holding,
+        format!(
+            "#!/bin/sh\nif [ \"${{SLURM_ARRAY_TASK_ID:-}}\" = 0 ] && [ \"${{SLURM_RESTART_COUNT:-0}}\" = 0 ]; then\n  '{bin}' \"$@\" &\n  while ! grep -q . results-requeued/shard_0.jsonl 2>/dev/null; do sleep 0.05; done\n  kill $!\n  exec sleep 600\nfi\nexec '{bin}' \"$@\"\n",
+            bin = bin.display()
+        ),
+    )
+    .unwrap();
+    std::fs::set_permissions(&holding, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let child = submit_started(&cluster, work.path(), &holding, 2, "results-requeued");
     let file = work.path().join("results-requeued/shard_0.jsonl");
     let deadline = Instant::now() + std::time::Duration::from_secs(120);
     while std::fs::read_to_string(&file).map_or(0, |t| t.lines().count()) < 1 {

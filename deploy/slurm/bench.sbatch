@@ -28,4 +28,4 @@ fi
 exec "$nfnav" bench "$@" \
   --jobs "${SLURM_CPUS_PER_TASK:-1}" \
   --shard "${SLURM_ARRAY_TASK_ID}/${SLURM_ARRAY_TASK_COUNT}" \
-  --out "$out/shard_${SLURM_ARRAY_TASK_ID}.jsonl" "${resume[@]}"
+  --out "$out/shard_${SLURM_ARRAY_TASK_ID}.jsonl" ${resume[@]+"${resume[@]}"}

@@ -7,8 +7,9 @@
 # `install` only installs the packages (Debian's slurmctld, slurmd, slurm-client, munge).
 # Needs root (Slurm's node daemon runs jobs as their users) and Debian's packages; no systemd.
 # Everything lives in NFNAV_SLURM_DIR (default /tmp/nfnav-slurm): the configuration, the
-# daemons' state, logs and process ids. The daemons are stopped by the ids `up` recorded,
-# never by name, so a cluster already running on the machine is left alone.
+# daemons' state, logs and process ids. The daemons are stopped by the ids `up` recorded (and
+# only while those processes are still the ones it started), never by name. The cluster takes
+# Slurm's default ports (6817, 6818): another Slurm cluster on the machine must be stopped first.
 set -euo pipefail
 dir=${NFNAV_SLURM_DIR:-/tmp/nfnav-slurm}
 conf=$dir/slurm.conf
@@ -27,7 +28,14 @@ install() {
     slurmctld slurmd slurm-client munge >/dev/null
 }
 
-alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# Whether the process of a pid file is alive and is the one started (its command line holds
+# $2), so a pid reused by another process is never taken for it, nor signalled.
+alive() {
+  [ -f "$1" ] || return 1
+  local pid
+  pid=$(cat "$1")
+  kill -0 "$pid" 2>/dev/null && tr '\0' ' ' <"/proc/$pid/cmdline" 2>/dev/null | grep -qF -- "$2"
+}
 
 # Starts a daemon in its own session (it outlives this script) and records its pid.
 start() {
@@ -40,7 +48,7 @@ start() {
 up() {
   install
   [ "$(id -u)" = 0 ] || die "the daemons need root"
-  if alive "$dir/slurmctld.pid" || alive "$dir/slurmd.pid"; then
+  if alive "$dir/slurmctld.pid" "$conf" || alive "$dir/slurmd.pid" "$conf"; then
     die "a cluster of $dir is running already (down first)"
   fi
   mkdir -p "$dir/state" "$dir/spool"
@@ -76,7 +84,7 @@ NodeName=$host CPUs=$(nproc) State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
   # munge authenticates the daemons to each other; the package made its key and user.
-  if ! alive /run/munge/munged.pid; then
+  if ! alive /run/munge/munged.pid munged; then
     mkdir -p /run/munge
     chown munge:munge /run/munge
     runuser -u munge -- /usr/sbin/munged
@@ -89,8 +97,8 @@ EOF
       echo "local-cluster: up, one node of $(nproc) CPUs; export SLURM_CONF=$conf"
       return
     fi
-    alive "$dir/slurmctld.pid" || die "slurmctld exited: $(tail -n 5 "$dir/slurmctld.out" "$dir/slurmctld.log" 2>/dev/null)"
-    alive "$dir/slurmd.pid" || die "slurmd exited: $(tail -n 5 "$dir/slurmd.out" "$dir/slurmd.log" 2>/dev/null)"
+    alive "$dir/slurmctld.pid" "$conf" || die "slurmctld exited: $(tail -n 5 "$dir/slurmctld.out" "$dir/slurmctld.log" 2>/dev/null)"
+    alive "$dir/slurmd.pid" "$conf" || die "slurmd exited: $(tail -n 5 "$dir/slurmd.out" "$dir/slurmd.log" 2>/dev/null)"
     sleep 0.5
   done
   die "the node did not become idle in 30 s (see $dir/*.log)"
@@ -98,22 +106,22 @@ EOF
 
 stop() {
   local pidfile=$1 pid
-  alive "$pidfile" || { rm -f "$pidfile"; return 0; }
+  alive "$pidfile" "$2" || { rm -f "$pidfile"; return 0; }
   pid=$(cat "$pidfile")
-  kill "$pid"
+  kill "$pid" 2>/dev/null || true
   for _ in $(seq 1 50); do
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.2
   done
-  kill -0 "$pid" 2>/dev/null && kill -9 "$pid"
+  if kill -0 "$pid" 2>/dev/null; then kill -9 "$pid" 2>/dev/null || true; fi
   rm -f "$pidfile"
 }
 
 down() {
-  stop "$dir/slurmd.pid"
-  stop "$dir/slurmctld.pid"
+  stop "$dir/slurmd.pid" "$conf"
+  stop "$dir/slurmctld.pid" "$conf"
   if [ -f "$dir/munged.ours" ]; then
-    stop /run/munge/munged.pid
+    stop /run/munge/munged.pid munged
     rm -f "$dir/munged.ours"
   fi
   echo "local-cluster: down"

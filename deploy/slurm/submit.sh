@@ -23,11 +23,16 @@ if [ "$shards" -gt "$episodes" ]; then
   echo "submit: $episodes episodes: $episodes shards instead of $shards"
   shards=$episodes
 fi
+# Another run's shard files would be merged into this one's summary.
+if [ "${RESUME:-0}" != 1 ] && compgen -G "$results/shard_*.jsonl" >/dev/null; then
+  echo "submit: $results/ holds shard files of an earlier run: move them, or RESUME=1 to continue it" >&2
+  exit 2
+fi
 mkdir -p logs "$results"
 cpus=()
 [ -z "${CPUS_PER_TASK:-}" ] || cpus=(--cpus-per-task="$CPUS_PER_TASK")
 export NFNAV=$nfnav RESULTS=$results
-array=$(sbatch --parsable --array="0-$((shards - 1))%${parallel}" "${cpus[@]}" \
+array=$(sbatch --parsable --array="0-$((shards - 1))%${parallel}" ${cpus[@]+"${cpus[@]}"} \
   --output='logs/%x_%A_%a.out' "$here/bench.sbatch" "$@")
 array=${array%%;*}
 summary=$(sbatch --parsable --dependency="afterok:${array}" --output='logs/%x_%j.out' "$here/summarize.sbatch")
@@ -36,7 +41,7 @@ echo "submit: array job $array ($shards shards), summary job $summary (runs afte
 [ "${WAIT:-0}" = 1 ] || exit 0
 
 field() { sed -n "s/.*[[:space:]]$1=\([^[:space:]]*\).*/\1/p"; }
-# Each shard that did not complete: its index, state and exit code, and its log's last lines.
+# Each shard that failed: its index, state and exit code, and its log's last lines.
 report_shards() {
   scontrol show job "$array" -o 2>/dev/null | while read -r task; do
     local id state code
@@ -44,10 +49,10 @@ report_shards() {
     state=$(field JobState <<<" $task")
     code=$(field ExitCode <<<" $task")
     case $state in
-      COMPLETED | PENDING | RUNNING) ;;
-      *)
+      FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | PREEMPTED | DEADLINE | BOOT_FAIL | \
+        SPECIAL_EXIT | REVOKED | REQUEUE_HOLD)
         echo "submit: shard $id/$shards $state (exit code $code); its log, logs/nfnav-bench_${array}_$id.out:"
-        tail -n 5 "logs/nfnav-bench_${array}_$id.out" 2>/dev/null | sed 's/^/  /'
+        tail -n 5 "logs/nfnav-bench_${array}_$id.out" 2>/dev/null | sed 's/^/  /' || echo "  (no log)"
         ;;
     esac
   done
@@ -62,7 +67,8 @@ while :; do
       echo "submit: summary job $summary COMPLETED: $results/summary.txt"
       exit 0
       ;;
-    FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | PREEMPTED | DEADLINE | BOOT_FAIL)
+    FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | PREEMPTED | DEADLINE | BOOT_FAIL | \
+      SPECIAL_EXIT | REVOKED | REQUEUE_HOLD)
       echo "submit: summary job $summary $state"
       report_shards
       exit 1
@@ -77,10 +83,15 @@ while :; do
       fi
       ;;
     "")
-      echo "submit: summary job $summary is unknown to the controller (purged, or the cluster is down)" >&2
-      exit 1
+      # A controller too busy to answer once is not a lost job; five seconds of silence is.
+      unknown=$((${unknown:-0} + 1))
+      if [ "$unknown" -ge 5 ]; then
+        echo "submit: summary job $summary is unknown to the controller (purged, or the cluster is down)" >&2
+        exit 1
+      fi
       ;;
   esac
+  [ -z "$state" ] || unknown=0
   if [ "${WAIT_TIMEOUT:-0}" -gt 0 ] && [ $((SECONDS - started)) -ge "$WAIT_TIMEOUT" ]; then
     echo "submit: summary job $summary still $state after ${WAIT_TIMEOUT} s; left queued" >&2
     exit 3

@@ -46,9 +46,9 @@ pub enum LinesError {
 }
 
 /// Reads every record of `path`. Blank lines are skipped; a last line that ends before its
-/// record does (the writer was killed mid-line: every line is written whole, in one write) is
-/// reported in [`RecordLines::unfinished_line`]; anything else that does not parse is an error
-/// naming its line and column.
+/// record does, or that does not parse and has no newline (the writer was killed mid-line:
+/// every line is written whole, in one write), is reported in [`RecordLines::unfinished_line`];
+/// anything else that does not parse is an error naming its line and column.
 pub fn read_record_lines(path: &Path) -> Result<RecordLines, LinesError> {
     let bytes = std::fs::read(path).map_err(|source| LinesError::Io { path: path.to_path_buf(), source })?;
     let mut out = RecordLines::default();
@@ -58,7 +58,9 @@ pub fn read_record_lines(path: &Path) -> Result<RecordLines, LinesError> {
         if !text.iter().all(u8::is_ascii_whitespace) {
             match serde_json::from_slice::<Record>(text) {
                 Ok(record) => out.records.push((i + 1, record)),
-                Err(e) if end == bytes.len() && e.is_eof() => {
+                // Every record is written whole, newline included, in one write: a last line
+                // without its newline is one the writer did not finish (or garbage after a crash).
+                Err(e) if end == bytes.len() && (e.is_eof() || !text.ends_with(b"\n")) => {
                     out.unfinished_line = Some(i + 1);
                     break;
                 }
@@ -67,7 +69,8 @@ pub fn read_record_lines(path: &Path) -> Result<RecordLines, LinesError> {
                         path: path.to_path_buf(),
                         line: i + 1,
                         column: e.column(),
-                        message: e.to_string(),
+                        // serde's own text ends with the position, given already.
+                        message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
                     });
                 }
             }
@@ -77,4 +80,36 @@ pub fn read_record_lines(path: &Path) -> Result<RecordLines, LinesError> {
     out.whole_len = start as u64;
     out.ends_with_newline = start == 0 || bytes[start - 1] == b'\n';
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lines_of(text: &[u8]) -> Result<RecordLines, LinesError> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.jsonl");
+        std::fs::write(&path, text).unwrap();
+        read_record_lines(&path)
+    }
+
+    #[test]
+    fn an_unfinished_last_line_is_told_apart_from_damage() {
+        let record = r#"{"suite":"s","world_file":null,"world_id":"w","episode":0,"episodes_total":1,"shard":"0/1","replicate":0,"seed":1,"label":"l","settings":null,"status":"error","error":"x","optimal_length_m":null,"path_ratio":null,"barn_score":null,"wall_time_s":0.0}"#;
+        let whole = format!("{record}\n\n");
+        // Cut mid-record, or garbage (NUL bytes after a crash) without a newline: unfinished.
+        for tail in [&record[..30], "\0\0\0"] {
+            let lines = lines_of(format!("{whole}{tail}").as_bytes()).unwrap();
+            assert_eq!((lines.records.len(), lines.unfinished_line), (1, Some(3)), "{tail:?}");
+            assert_eq!((lines.whole_len, lines.ends_with_newline), (whole.len() as u64, true));
+        }
+        // A whole last record without its newline counts; a resumed run writes the newline.
+        let lines = lines_of(record.as_bytes()).unwrap();
+        assert_eq!((lines.records.len(), lines.unfinished_line, lines.ends_with_newline), (1, None, false));
+        // Damage before the last line is an error at its line and column, said once.
+        let e =
+            lines_of(format!("{record}\n{{\"suite\": 1}}\n{record}\n").as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("r.jsonl:2:11: not a benchmark record: invalid type"), "{e}");
+        assert!(!e.contains(" at line "), "{e}");
+    }
 }

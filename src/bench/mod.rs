@@ -47,6 +47,18 @@ impl Default for Shard {
     }
 }
 
+impl Shard {
+    /// Whether the episode at `index` of the unsharded list is this shard's.
+    pub fn holds(self, index: usize) -> bool {
+        index % self.count as usize == self.index as usize
+    }
+
+    /// How many of `total` episodes are this shard's.
+    pub fn len_of(self, total: usize) -> usize {
+        (0..total).filter(|&i| self.holds(i)).count()
+    }
+}
+
 impl std::str::FromStr for Shard {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -116,7 +128,7 @@ pub fn episodes<'a>(suites: &'a [Suite], plans: &'a Plans, seeds: u32, base_seed
 
 /// This shard's episodes.
 pub fn shard<'a>(episodes: Vec<Episode<'a>>, shard: Shard) -> Vec<Episode<'a>> {
-    episodes.into_iter().filter(|e| e.index % shard.count as usize == shard.index as usize).collect()
+    episodes.into_iter().filter(|e| shard.holds(e.index)).collect()
 }
 
 /// A seed from the base seed and the episode's identity: FNV-1a over the names, then

@@ -64,6 +64,12 @@ pub fn recorded(
                 r.episodes_total, config.episodes_total
             )));
         }
+        if r.shard != config.shard.to_string() {
+            return Err(foreign(format!(
+                "a record of shard {}, this run is shard {}",
+                r.shard, config.shard
+            )));
+        }
         let Some(ep) = by_index.get(&r.episode) else {
             return Err(foreign(format!("episode {} is not one of shard {}'s", r.episode, config.shard)));
         };

@@ -284,13 +284,12 @@ pub fn check_complete(records: &[Record]) -> Result<(), MergeError> {
                 .map(|r| r.shard.parse::<Shard>().map(|s| s.count).ok());
             let first_count = counts.next().flatten();
             let shard_count = first_count.filter(|&n| counts.all(|c| c == Some(n)));
-            let shards = shard_count.map_or_else(Vec::new, |n| {
-                let n = n as usize;
-                (0..n)
-                    .filter_map(|i| {
-                        let lost = missing.iter().filter(|&&e| e % n == i).count();
-                        let of = (0..total).filter(|e| e % n == i).count();
-                        (lost > 0).then_some((i as u32, lost, of))
+            let shards = shard_count.map_or_else(Vec::new, |count| {
+                (0..count)
+                    .map(|index| Shard { index, count })
+                    .filter_map(|s| {
+                        let lost = missing.iter().filter(|&&e| s.holds(e)).count();
+                        (lost > 0).then_some((s.index, lost, s.len_of(total)))
                     })
                     .collect()
             });
