@@ -12,7 +12,7 @@ use std::hint::black_box;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{ControlContext, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{ControlContext, DriverPlugin, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 const PERIODS: u64 = 300;
@@ -58,7 +58,7 @@ fn bench(c: &mut Criterion) {
                     )
                 },
                 |(mut sim, mut driver)| {
-                    run(&mut sim, driver.as_mut());
+                    run(&mut sim, &mut DriverPlugin(driver.as_mut()));
                     black_box(sim.time())
                 },
                 BatchSize::LargeInput,

@@ -12,7 +12,7 @@ use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 mod paired;
@@ -44,7 +44,9 @@ fn main() {
             let t = Instant::now();
             let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
             std::hint::black_box(
-                Simulation::new(&world, config.clone()).unwrap().run(&mut [&mut nav as &mut dyn Plugin]),
+                Simulation::new(&world, config.clone())
+                    .unwrap()
+                    .run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]),
             );
             t.elapsed()
         };
@@ -54,7 +56,7 @@ fn main() {
             let mut log = RerunLogger::new(rerun_log::save_to(&rrd, "bench").unwrap());
             Simulation::new(&world, config.clone())
                 .unwrap()
-                .run(&mut [&mut nav as &mut dyn Plugin, &mut log]);
+                .run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin, &mut log]);
             log.finish().unwrap();
             t.elapsed()
         };

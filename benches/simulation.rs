@@ -15,7 +15,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group};
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Motion, Obstacle, Point, RobotStart, World};
 use paired::paired;
 
@@ -78,9 +78,11 @@ fn bench(c: &mut Criterion) {
         let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
         // Warm up so both measurements start from a moving robot.
         for _ in 0..100 {
-            sim.step(&mut [&mut nav as &mut dyn Plugin]);
+            sim.step(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]);
         }
-        g.bench_function("full", |b| b.iter(|| sim.step(&mut [&mut nav as &mut dyn Plugin])));
+        g.bench_function("full", |b| {
+            b.iter(|| sim.step(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]))
+        });
         g.bench_function("bare_rapier", |b| b.iter(|| sim.physics_mut().step()));
         g.finish();
 
@@ -111,7 +113,7 @@ fn paired_step_overhead() {
                 let mut sim = Simulation::new(&world, config.clone()).unwrap();
                 let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
                 for _ in 0..100 {
-                    sim.step(&mut [&mut nav as &mut dyn Plugin]);
+                    sim.step(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]);
                 }
                 (sim, nav)
             };
@@ -122,7 +124,7 @@ fn paired_step_overhead() {
                 |((a, nav), _)| {
                     let t = std::time::Instant::now();
                     for _ in 0..STEPS {
-                        a.step(&mut [nav as &mut dyn Plugin]);
+                        a.step(&mut [&mut DriverPlugin(&mut *nav) as &mut dyn Plugin]);
                     }
                     us_per_step(t)
                 },

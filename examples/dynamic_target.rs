@@ -12,7 +12,7 @@ use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 /// The layout of the recording.
@@ -39,7 +39,7 @@ pub fn record_with(
     let mut driver = controllers::build(&Choice::named(name)).map_err(|e| e.to_string())?;
     let mut logger = RerunLogger::new(rerun_log::save_to(out, "dynamic_target")?);
     let mut sim = Simulation::new(&world, config)?;
-    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin, &mut logger]);
+    let outcome = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin, &mut logger]);
     logger.finish()?;
     Ok((outcome, sim.step_count()))
 }

@@ -10,7 +10,7 @@ use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::rerun_log::{self, Layout, RerunLogger};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 /// The two runs side by side: each one's world above its memory state.
@@ -41,7 +41,7 @@ pub fn record(out: &Path) -> Result<Vec<Outcome>, Box<dyn std::error::Error>> {
         let mut navigator = Navigator::new(Controller::default(), config);
         let mut logger = RerunLogger::with_prefix(rec.clone(), prefix);
         let mut sim = Simulation::new(&world, SimConfig::default())?;
-        outcomes.push(sim.run(&mut [&mut navigator as &mut dyn Plugin, &mut logger]));
+        outcomes.push(sim.run(&mut [&mut DriverPlugin(&mut navigator) as &mut dyn Plugin, &mut logger]));
         logger.finish()?;
     }
     Ok(outcomes)

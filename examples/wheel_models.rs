@@ -6,7 +6,7 @@
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, WheelSpeedModel};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 const WORLDS: [&str; 6] =
@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let config = NavigatorConfig { wheel_model: model, ..NavigatorConfig::default() };
             let mut nav = Navigator::new(Controller::default(), config);
             let mut sim = Simulation::new(&world, SimConfig::default())?;
-            let o = sim.run(&mut [&mut nav as &mut dyn Plugin]);
+            let o = sim.run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]);
             println!(
                 "| {name} | {} | {} | {:.0} | {:.1} | {} | {:.2} | {:.2} |",
                 model.name(),

@@ -1,6 +1,6 @@
 //! The controllers a run or a benchmark can choose by name: the paper's navigator, the robust
-//! navigator and the classical baselines, all driving the same robot through the same plugin
-//! interface with the same sensors. Adding one is a file (its plugin) and a line in
+//! navigator and the classical baselines, all driving the same robot through the same
+//! [`Driver`] interface with the same sensors. Adding one is a file (its driver) and a line in
 //! [`REGISTRY`].
 
 use std::path::PathBuf;
@@ -10,23 +10,8 @@ use serde::de::DeserializeOwned;
 use crate::baselines::{apf::Apf, bug2::Bug2, dwa::Dwa, vfh::Vfh};
 use crate::fuzzy::Controller;
 use crate::nav::{Navigator, NavigatorConfig, RobustConfig, RobustNavigator};
+use crate::robot::Driver;
 use crate::ron_file::{self, FileError};
-pub use crate::sim::Driver;
-
-impl Driver for Navigator {
-    fn report(&self) -> Vec<(&'static str, String)> {
-        let p = self.state_periods;
-        let total = (p[0] + p[1] + p[2]).max(1) as f64;
-        let pct = |n: u64| 100.0 * n as f64 / total;
-        vec![("memory states", format!("0: {:.0}%  1: {:.0}%  2: {:.0}%", pct(p[0]), pct(p[1]), pct(p[2])))]
-    }
-}
-
-impl Driver for RobustNavigator {
-    fn report(&self) -> Vec<(&'static str, String)> {
-        RobustNavigator::report(self)
-    }
-}
 
 /// What a controller is built from: the fuzzy controller and the paper navigator's settings
 /// (for the neurofuzzy ones), and a RON file of the chosen controller's own settings.

@@ -19,14 +19,14 @@
 //! use std::path::Path;
 //! use neurofuzzy_nav::controllers::{self, Choice};
 //! use neurofuzzy_nav::ron_file::RonFile;
-//! use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+//! use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
 //! use neurofuzzy_nav::world::World;
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let world = World::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/u_trap.ron")))?;
 //! let mut navigator = controllers::build(&Choice::named("paper"))?;
 //! let mut sim = Simulation::new(&world, SimConfig::default())?;
-//! let outcome = sim.run(&mut [navigator.as_mut() as &mut dyn Plugin]);
+//! let outcome = sim.run(&mut [&mut DriverPlugin(navigator.as_mut()) as &mut dyn Plugin]);
 //! assert!(outcome.reached && outcome.collisions == 0);
 //! # Ok(())
 //! # }
@@ -41,13 +41,13 @@
 //!   FLL export).
 //! - [`learn`]: LMS tuning of the membership centres from a demonstration and redundant-rule
 //!   suppression (Sections II-D/E).
-//! - [`robot`]: the paper's robot geometry, our physical parameters, and its inputs and outputs
-//!   ([`robot::io`]) as navigation algorithms see them.
+//! - [`robot`]: the paper's robot geometry, our physical parameters, its inputs and outputs
+//!   ([`robot::io`]) as navigation algorithms see them, and the [`robot::Driver`] seam: all a
+//!   controller sees each period is a [`robot::RobotContext`].
 //!
-//! Navigation, on the robot's inputs and outputs:
-//! - [`nav`]: the controller as a per-control-period plugin, the wheel-speed models, the state
-//!   memory (Section II-F), the supervisor that demonstrates a path (Fig 10), and the telemetry
-//!   channels they publish.
+//! Navigation, on the robot's inputs and outputs only (none of it uses the simulator):
+//! - [`nav`]: the controller as a per-control-period driver, the wheel-speed models, the state
+//!   memory (Section II-F), and the telemetry channels they publish.
 //!
 //! - [`controllers`]: every controller by name (`--controller`): `paper`, `robust` (the paper's
 //!   controller with strategies beyond the paper, [`nav::robust`]) and the classical
@@ -56,7 +56,9 @@
 //! Simulation and its data:
 //! - [`world`]: worlds as RON files (obstacles, movers, targets), validated with located errors.
 //! - [`sim`]: the simulator on Rapier 2D: the robot on two wheel joints, sonar cone queries,
-//!   plugins, episode metrics.
+//!   plugins (a driver is one through [`sim::DriverPlugin`]), episode metrics.
+//! - [`training`]: the supervisor that demonstrates a path (Fig 10) and the recorder of a
+//!   controller's inputs: training data, made with the simulation's ground truth.
 //! - [`telemetry`]: named values on typed channels, from controllers to loggers.
 //! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with its layouts.
 //! - [`trajectory`]: measures on recorded paths (smoothness, Hausdorff distance).
@@ -96,5 +98,6 @@ pub mod ron_file;
 pub mod sim;
 pub mod suite;
 pub mod telemetry;
+pub mod training;
 pub mod trajectory;
 pub mod world;

@@ -11,7 +11,7 @@ use neurofuzzy_nav::generate::{self, Kind};
 use neurofuzzy_nav::nav::{RobustConfig, channels};
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{ContactWith, Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{ContactWith, DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::{Point, World};
 
 use support::{repo, world, world_from};
@@ -31,7 +31,7 @@ fn drive_configured(choice: Choice, world: &World, config: SimConfig) -> (Outcom
     let mut driver = controllers::build(&choice).unwrap();
     let mut sim = Simulation::new(world, config).unwrap();
     let mut path = vec![sim.robot().position];
-    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+    while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
         path.push(sim.robot().position);
     }
     path.push(sim.robot().position);
@@ -171,7 +171,7 @@ fn bug2_says_a_walled_in_target_is_unreachable_and_stops() {
     let w = walled_in();
     let mut bug2 = Bug2::new(Bug2Config::default());
     let mut sim = Simulation::new(&w, SimConfig::default()).unwrap();
-    let o = sim.run(&mut [&mut bug2 as &mut dyn Plugin]);
+    let o = sim.run(&mut [&mut DriverPlugin(&mut bug2) as &mut dyn Plugin]);
     assert!(bug2.unreachable(), "{}", o.summary());
     assert!(!o.reached);
     assert_eq!(o.collisions, 0, "{:?}", o.contacts);
@@ -263,7 +263,7 @@ fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
     let mut sim = Simulation::new(&maze, SimConfig::default()).unwrap();
     let (mut escapes, mut driven, mut was_escaping) = (0, 0.0, false);
     let mut last = sim.robot().position;
-    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+    while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
         let escape = sim.telemetry().get(&channels::ESCAPE).unwrap_or(0.0);
         let here = sim.robot().position;
         if escape == 2.0 {
@@ -295,7 +295,7 @@ fn gives_way_where_it_was_hit_without(strategy: &str, index: u32, giving_way: f6
     let mut driver = controllers::build(&Choice::named("robust")).unwrap();
     let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
     let (mut backed, mut turned, mut last) = (0.0, 0.0, sim.robot());
-    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+    while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
         let now = sim.robot();
         if sim.telemetry().get(&channels::YIELDING) == Some(giving_way) {
             backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
@@ -352,7 +352,7 @@ fn the_graze_arc_backs_only_into_space_known_free() {
     let mut driver = controllers::build(&Choice::named("robust")).unwrap();
     let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
     let (mut arcs, mut was_arcing) = (0, false);
-    while sim.step(&mut [driver.as_mut() as &mut dyn Plugin]) {
+    while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
         let arcing = sim.telemetry().get(&channels::YIELDING) == Some(3.0);
         arcs += (arcing && !was_arcing) as u32;
         was_arcing = arcing;

@@ -16,7 +16,7 @@ use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::fuzzy::{Controller, Inputs, Params, RuleBase};
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::{FileError, RonFile};
-use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
@@ -218,7 +218,7 @@ fn world_pipeline(text: &str, seed: u64) -> Result<(), TestCaseError> {
     let config = SimConfig { time_limit: Some(1.0), noise, seed, ..SimConfig::default() };
     let Ok(mut sim) = Simulation::new(&world, config) else { return Ok(()) };
     let mut driver = controllers::build(&Choice::named("paper")).unwrap();
-    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin]);
+    let outcome = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]);
     prop_assert!(outcome.time_s > 0.0 && outcome.time_s <= 1.0 + 1e-9, "{outcome:?}");
     let r = sim.robot();
     prop_assert!(r.position.x.is_finite() && r.position.y.is_finite() && r.heading.is_finite(), "{r:?}");
@@ -338,7 +338,7 @@ fn run_extreme(text: &str, seconds: f64) -> (neurofuzzy_nav::sim::Outcome, Simul
     let mut sim =
         Simulation::new(&world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
     let mut driver = controllers::build(&Choice::named("paper")).unwrap();
-    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin]);
+    let outcome = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]);
     let r = sim.robot();
     assert!(r.position.x.is_finite() && r.position.y.is_finite() && r.heading.is_finite(), "{r:?}");
     (outcome, sim)

@@ -11,8 +11,9 @@ use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
 use neurofuzzy_nav::learn::gradient::{RuleIndex, sample_gradient};
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
 use neurofuzzy_nav::learn::{self, CentreOrder, Dataset, TrainConfig};
-use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, SupervisorConfig, demonstrate, record_inputs};
-use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
+use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, Recorder, SimConfig, Simulation};
+use neurofuzzy_nav::training::{SupervisorConfig, demonstrate, record_inputs};
 use neurofuzzy_nav::trajectory::{self, RobotPose};
 use neurofuzzy_nav::world::{Point, World};
 
@@ -39,7 +40,7 @@ fn navigate(params: &Params, rules: &RuleBase) -> Run {
     let mut rec = Recorder::new();
     let outcome = Simulation::new(&training_world(), SimConfig::default())
         .unwrap()
-        .run(&mut [&mut nav as &mut dyn Plugin, &mut rec]);
+        .run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin, &mut rec]);
     Run { outcome, poses: rec.poses(), path: rec.path() }
 }
 

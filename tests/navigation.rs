@@ -9,7 +9,7 @@ use support::world;
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
 use neurofuzzy_nav::nav::channels::MEMORY_STATE;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
-use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, Recorder, SimConfig, Simulation};
 
 fn run(name: &str, rules: RuleBase, memory: bool) -> (Outcome, Recorder) {
     let w = world(name);
@@ -20,7 +20,7 @@ fn run(name: &str, rules: RuleBase, memory: bool) -> (Outcome, Recorder) {
     let mut nav = Navigator::new(Controller::new(Params::paper_tuned(), rules), config);
     let mut rec = Recorder::new();
     let mut sim = Simulation::new(&w, SimConfig::default()).unwrap();
-    let outcome = sim.run(&mut [&mut nav as &mut dyn Plugin, &mut rec]);
+    let outcome = sim.run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin, &mut rec]);
     (outcome, rec)
 }
 

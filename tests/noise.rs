@@ -8,7 +8,9 @@ use neurofuzzy_nav::nav::dead_reckoning::DeadReckoning;
 use neurofuzzy_nav::robot::noise::{FaultKind, NoiseModel, OdometryNoise, SonarFault, SonarNoise};
 use neurofuzzy_nav::robot::sonar::MAX_RANGE;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{ControlContext, Plugin, Recorder, SimConfig, Simulation, WheelCommand};
+use neurofuzzy_nav::sim::{
+    ControlContext, DriverPlugin, Plugin, Recorder, SimConfig, Simulation, WheelCommand,
+};
 use neurofuzzy_nav::world::World;
 
 /// The robot at the origin facing +x, the target far away, and `obstacles`.
@@ -35,7 +37,7 @@ fn paper_run(world: &World, config: SimConfig) -> (Vec<(f64, f64, f64)>, bool) {
     let mut driver = controllers::build(&Choice::named("paper")).unwrap();
     let mut recorder = Recorder::new();
     let mut sim = Simulation::new(world, config).unwrap();
-    let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin, &mut recorder]);
+    let outcome = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin, &mut recorder]);
     let poses = recorder.poses().iter().map(|p| (p.position.x, p.position.y, p.heading)).collect();
     (poses, outcome.reached)
 }
@@ -275,7 +277,7 @@ fn the_paper_navigator_still_leaves_the_u_trap_with_typical_noise() {
     for seed in 0..3 {
         let mut driver = controllers::build(&Choice::named("paper")).unwrap();
         let mut sim = Simulation::new(&world, with_noise(NoiseModel::typical(), seed)).unwrap();
-        let outcome = sim.run(&mut [driver.as_mut() as &mut dyn Plugin]);
+        let outcome = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]);
         let end = sim.robot().position;
         assert!(outcome.reached && outcome.collisions == 0, "seed {seed}: {outcome:?}");
         assert!(end.distance(neurofuzzy_nav::world::Point::new(17.0, 10.0)) <= 0.2 + 1e-9, "{end:?}");

@@ -15,7 +15,7 @@ use std::path::Path;
 use neurofuzzy_nav::fuzzy::Controller;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::rerun_log::{self, Layout, RerunLogger, TRAIL_EVERY, ViewKind};
-use neurofuzzy_nav::sim::{Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
 use re_chunk::Chunk;
 use re_log_types::{LogMsg, StoreKind};
 
@@ -39,7 +39,7 @@ fn record(world: &str, seconds: f64, path: &Path) {
     let mut logger = RerunLogger::new(rerun_log::save_to(path, "test").unwrap());
     let mut sim =
         Simulation::new(&world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
-    sim.run(&mut [&mut nav as &mut dyn Plugin, &mut logger]);
+    sim.run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin, &mut logger]);
     logger.finish().unwrap();
 }
 

@@ -3,7 +3,7 @@
 mod support;
 
 use neurofuzzy_nav::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use neurofuzzy_nav::sim::{ControlContext, Plugin, SimConfig, Simulation, WheelCommand};
+use neurofuzzy_nav::sim::{ControlContext, DriverPlugin, Plugin, SimConfig, Simulation, WheelCommand};
 use neurofuzzy_nav::world::World;
 
 fn open_world(extra: &str) -> World {
@@ -164,7 +164,7 @@ fn the_minimum_clearance_is_the_minimum_over_every_step() {
         let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
         let mut min = sim.clearance();
         let mut steps = 0;
-        while sim.step(&mut [&mut nav as &mut dyn Plugin]) {
+        while sim.step(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]) {
             min = min.min(sim.clearance());
             steps += 1;
         }
@@ -188,7 +188,7 @@ fn the_target_body_follows_its_motion_every_step() {
             Simulation::new(&world, SimConfig { time_limit: Some(60.0), ..SimConfig::default() }).unwrap();
         let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
         let mut steps = 0;
-        while sim.step(&mut [&mut nav as &mut dyn Plugin]) {
+        while sim.step(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]) {
             let (at, want) = (sim.target_position(), world.target.position(sim.time()));
             assert!(at.distance(want) < 1e-5, "{name} at {} s: {at:?} vs {want:?}", sim.time());
             steps += 1;
@@ -225,7 +225,7 @@ fn the_wheel_axes_follow_the_heading_within_their_tolerance() {
             // The heading predicted for the middle of the coming step, as the drive predicts it.
             let before = sim.robot();
             let mid = before.heading + before.yaw_rate * sim.config().physics_dt / 2.0;
-            if !sim.step(&mut [&mut nav as &mut dyn Plugin]) {
+            if !sim.step(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]) {
                 break;
             }
             let now = axes(&sim);

@@ -10,9 +10,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{EchoMemory, MAX_TURN_RATE, Odometer};
-use crate::robot::WheelCommand;
+use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of the potential field.
@@ -86,11 +85,11 @@ impl Apf {
     }
 }
 
-impl Plugin for Apf {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = *ctx.sim.sensors();
-        let (pose, target) = self.odometer.update(&s, ctx.sim.control_dt());
-        self.echoes.update(pose, &s.sonar, ctx.sim.time());
+impl Driver for Apf {
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
+        let s = *ctx.sensors;
+        let (pose, target) = self.odometer.update(&s, ctx.control_period);
+        self.echoes.update(pose, &s.sonar, ctx.time);
         let f = self.force(pose.position, target);
         let error = wrap_angle(f.angle() - pose.heading);
         let v = MAX_WHEEL_SPEED * error.cos().max(0.0) * (f.norm() / self.config.attract_cap).min(1.0);
@@ -98,8 +97,6 @@ impl Plugin for Apf {
         *ctx.command = WheelCommand::from_motion(v, omega);
     }
 }
-
-impl Driver for Apf {}
 
 #[cfg(test)]
 mod tests {

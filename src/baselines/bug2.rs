@@ -15,9 +15,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{MAX_TURN_RATE, Odometer};
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::robot::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
-use crate::sim::{ControlContext, Driver, Plugin};
+use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of Bug2.
@@ -259,10 +258,10 @@ impl Bug2 {
     }
 }
 
-impl Plugin for Bug2 {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = *ctx.sim.sensors();
-        let (pose, target) = self.odometer.update(&s, ctx.sim.control_dt());
+impl Driver for Bug2 {
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
+        let s = *ctx.sensors;
+        let (pose, target) = self.odometer.update(&s, ctx.control_period);
         let (v, w) = self.decide(pose.position, pose.heading, target, &s.sonar);
         *ctx.command = WheelCommand::from_motion(v, w);
         if self.unreachable() {
@@ -270,9 +269,7 @@ impl Plugin for Bug2 {
             *ctx.stop = true;
         }
     }
-}
 
-impl Driver for Bug2 {
     fn report(&self) -> Vec<(&'static str, String)> {
         let mut out = vec![("obstacles hit", self.hits.to_string())];
         if self.unreachable() {

@@ -13,9 +13,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{EchoMemory, MAX_TURN_RATE, Odometer};
-use crate::robot::WheelCommand;
+use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS, WHEEL_BASE};
-use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of the dynamic window.
@@ -142,12 +141,12 @@ impl Dwa {
     }
 }
 
-impl Plugin for Dwa {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = *ctx.sim.sensors();
-        let dt = ctx.sim.control_dt();
+impl Driver for Dwa {
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
+        let s = *ctx.sensors;
+        let dt = ctx.control_period;
         let (pose, target) = self.odometer.update(&s, dt);
-        self.echoes.update(pose, &s.sonar, ctx.sim.time());
+        self.echoes.update(pose, &s.sonar, ctx.time);
         let (v0, w0) = (s.odometry.speed(), (s.odometry.right - s.odometry.left) / WHEEL_BASE);
         let chosen = self.choose(pose.position, pose.heading, v0, w0, target, dt);
         let (v, w) = match chosen {
@@ -161,9 +160,7 @@ impl Plugin for Dwa {
         };
         *ctx.command = WheelCommand::from_motion(v, w);
     }
-}
 
-impl Driver for Dwa {
     fn report(&self) -> Vec<(&'static str, String)> {
         vec![("recoveries", format!("{} periods turning on the spot", self.recoveries))]
     }

@@ -18,10 +18,9 @@ use serde::{Deserialize, Serialize};
 
 use super::{MAX_TURN_RATE, Odometer};
 use crate::nav::dead_reckoning::OdomPose;
-use crate::robot::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
+use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::sim::{ControlContext, Driver, Plugin};
 use crate::world::{Point, wrap_angle};
 
 /// Settings of VFH+.
@@ -266,10 +265,10 @@ impl Vfh {
     }
 }
 
-impl Plugin for Vfh {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = *ctx.sim.sensors();
-        let (pose, target) = self.odometer.update(&s, ctx.sim.control_dt());
+impl Driver for Vfh {
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
+        let s = *ctx.sensors;
+        let (pose, target) = self.odometer.update(&s, ctx.control_period);
         self.sense(pose, &s.sonar);
         let (v, w) = match self.direction(pose, target) {
             Some(dir) => {
@@ -286,9 +285,7 @@ impl Plugin for Vfh {
         };
         *ctx.command = WheelCommand::from_motion(v, w);
     }
-}
 
-impl Driver for Vfh {
     fn report(&self) -> Vec<(&'static str, String)> {
         vec![("blocked", format!("{} periods with every direction blocked", self.blocked_periods))]
     }

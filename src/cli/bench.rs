@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use neurofuzzy_nav::bench::{self, BenchConfig, Record, RecordLines, Shard, Status, Summary};
 use neurofuzzy_nav::controllers;
 use neurofuzzy_nav::planner::PlannerConfig;
-use neurofuzzy_nav::sim::Plugin;
+use neurofuzzy_nav::sim::{DriverPlugin, Plugin};
 use neurofuzzy_nav::suite::Suite;
 
 use super::CliResult;
@@ -130,7 +130,7 @@ fn bench(args: RunArgs) -> CliResult {
         episodes.iter().filter(|e| !recorded.contains(&e.index)).copied().collect()
     };
     if args.dry_run {
-        print_plan(&args, &suites, &episodes, done.len(), todo.len());
+        print_plan(&args, &suites, &config, &episodes, done.len(), todo.len());
         return Ok(());
     }
     if episodes.is_empty() {
@@ -150,7 +150,8 @@ fn bench(args: RunArgs) -> CliResult {
         (None, _) => None,
     };
     let factory = |_seed: u64| -> Result<Vec<Box<dyn Plugin>>, String> {
-        let driver: Box<dyn Plugin> = controllers::build(&choice).map_err(|e| e.to_string())?;
+        let driver: Box<dyn Plugin> =
+            Box::new(DriverPlugin(controllers::build(&choice).map_err(|e| e.to_string())?));
         Ok(vec![driver])
     };
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -227,8 +228,15 @@ fn append_after(path: &Path, lines: &RecordLines) -> Result<File, String> {
 
 /// `--dry-run`'s report: the episodes of the run and of the shard, and the worlds that could
 /// not run (on stderr, as the run would report them).
-fn print_plan(args: &RunArgs, suites: &[Suite], episodes: &[bench::Episode<'_>], done: usize, todo: usize) {
-    let total: usize = suites.iter().map(|s| s.worlds.len()).sum::<usize>() * args.seeds as usize;
+fn print_plan(
+    args: &RunArgs,
+    suites: &[Suite],
+    config: &BenchConfig,
+    episodes: &[bench::Episode<'_>],
+    done: usize,
+    todo: usize,
+) {
+    let total = config.episodes_total;
     let each: Vec<String> =
         suites.iter().map(|s| format!("{} ({} worlds)", s.name, s.worlds.len())).collect();
     let seeds = if args.seeds == 1 { "1 seed".to_string() } else { format!("{} seeds", args.seeds) };

@@ -2,11 +2,12 @@
 
 use std::path::PathBuf;
 
-use neurofuzzy_nav::controllers::{self, Choice, Driver};
+use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::nav::{MemoryConfig, NavigatorConfig, WheelSpeedModel};
+use neurofuzzy_nav::robot::Driver;
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 use super::choice::ControllerArgs;
@@ -187,7 +188,8 @@ impl EpisodeArgs {
         let mut driver = controllers::build(&self.nav.choice()?)?;
         let config = SimConfig { seed: self.seed, ..self.nav.sim_config()? };
         let mut sim = Simulation::new(&world, config)?;
-        let mut plugins: Vec<&mut dyn Plugin> = vec![driver.as_mut()];
+        let mut drive = DriverPlugin(driver.as_mut());
+        let mut plugins: Vec<&mut dyn Plugin> = vec![&mut drive];
         plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
         let outcome = sim.run(&mut plugins);
         drop(plugins);

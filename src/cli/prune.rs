@@ -6,9 +6,10 @@ use std::path::PathBuf;
 use neurofuzzy_nav::fuzzy::{Params, RuleBase};
 use neurofuzzy_nav::learn::Dataset;
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
-use neurofuzzy_nav::nav::{Navigator, NavigatorConfig, record_inputs};
+use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::SimConfig;
+use neurofuzzy_nav::training::record_inputs;
 use neurofuzzy_nav::world::World;
 
 use super::CliResult;

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
-use neurofuzzy_nav::controllers::Driver;
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
+use neurofuzzy_nav::robot::Driver;
 use neurofuzzy_nav::sim::{Outcome, Plugin, Recorder};
 
 use super::CliResult;

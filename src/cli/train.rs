@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressStyle};
 use neurofuzzy_nav::fuzzy::Params;
 use neurofuzzy_nav::learn::{self, Dataset, TrainConfig};
-use neurofuzzy_nav::nav::{SupervisorConfig, demonstrate};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{Plugin, SimConfig};
+use neurofuzzy_nav::training::{SupervisorConfig, demonstrate};
 use neurofuzzy_nav::world::World;
 
 use super::CliResult;

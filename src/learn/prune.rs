@@ -113,7 +113,7 @@ fn outputs(c: &Controller, inputs: &[Inputs]) -> Vec<[f64; 2]> {
 /// removal is accepted only if, afterwards, the outputs stay within `delta` on the support of
 /// every rule removed so far, so removals cannot add up unnoticed. A rule that never fires on the
 /// data is kept: the data says nothing about it. Use data that exercises the situations the robot
-/// meets, e.g. the navigator's own runs ([`crate::nav::record_inputs`]), not only free space.
+/// meets, e.g. the navigator's own runs ([`crate::training::record_inputs`]), not only free space.
 pub fn prune_behavioural(
     params: &Params,
     rules: &RuleBase,

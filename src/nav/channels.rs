@@ -1,6 +1,6 @@
 //! The navigator's telemetry: what it gives the controller, what the controller answers, the
 //! state memory and the rules' firing strengths. Loggers plot these by group (`inputs`, `accel`,
-//! `memory`); [`super::InputRecorder`] reads the inputs and accelerations back as a dataset.
+//! `memory`); [`crate::training::InputRecorder`] reads the inputs and accelerations back as a dataset.
 
 use crate::telemetry::Channel;
 

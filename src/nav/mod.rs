@@ -1,6 +1,7 @@
-//! Navigation: the neurofuzzy controller driving the simulated robot, with the paper's state
-//! memory strategy and a choice of how accelerations become wheel speeds; and the supervisor
-//! that demonstrates a path for training.
+//! Navigation: the neurofuzzy controller driving the robot, with the paper's state memory
+//! strategy and a choice of how accelerations become wheel speeds; dead reckoning, the echo map
+//! and the `robust` navigator. Every navigator is a [`crate::robot::Driver`]: it sees only what
+//! the robot has, and this module does not use the simulator.
 
 pub mod channels;
 pub mod dead_reckoning;
@@ -8,11 +9,9 @@ pub mod echo_map;
 mod memory;
 mod navigator;
 pub mod robust;
-mod supervisor;
 mod wheel_model;
 
 pub use memory::{MemoryConfig, MemoryDecision, MemoryState, StateMemory};
-pub use navigator::{InputRecorder, Navigator, NavigatorConfig, NavigatorStep, raw_inputs, record_inputs};
+pub use navigator::{Navigator, NavigatorConfig, NavigatorStep, publish_io, raw_inputs};
 pub use robust::{RobustConfig, RobustNavigator};
-pub use supervisor::{DemonstrationError, Supervisor, SupervisorConfig, demonstrate};
 pub use wheel_model::WheelSpeedModel;

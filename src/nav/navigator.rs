@@ -2,11 +2,8 @@
 //! odometer in; wheel-speed commands out.
 
 use crate::fuzzy::{Accelerations, Controller, Inputs};
-use crate::learn::{Dataset, TrainingSample};
-use crate::robot::MAX_WHEEL_SPEED;
-use crate::sim::{ControlContext, Outcome, Plugin, Sensors, SimConfig, SimError, Simulation};
-use crate::telemetry::{Channel, Telemetry};
-use crate::world::World;
+use crate::robot::{Driver, MAX_WHEEL_SPEED, RobotContext, Sensors};
+use crate::telemetry::Telemetry;
 
 use super::channels;
 use super::memory::{MemoryConfig, MemoryState, StateMemory};
@@ -110,9 +107,9 @@ impl Navigator {
     }
 }
 
-impl Plugin for Navigator {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let s = *ctx.sim.sensors();
+impl Driver for Navigator {
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
+        let s = *ctx.sensors;
         let (state, bearing, d_m) = match &mut self.memory {
             Some(m) => {
                 let d = m.update(s.groups, s.target);
@@ -126,7 +123,7 @@ impl Plugin for Navigator {
             accel,
             *ctx.command,
             s.odometry,
-            ctx.sim.control_dt(),
+            ctx.control_period,
             self.config.min_wheel_speed,
         );
         self.state_periods[state.number() as usize] += 1;
@@ -139,10 +136,17 @@ impl Plugin for Navigator {
         t.set(&channels::MEMORY_D_C, s.target.distance);
         t.set_array(&channels::RULE_STRENGTHS, &self.strengths);
     }
+
+    fn report(&self) -> Vec<(&'static str, String)> {
+        let p = self.state_periods;
+        let total = (p[0] + p[1] + p[2]).max(1) as f64;
+        let pct = |n: u64| 100.0 * n as f64 / total;
+        vec![("memory states", format!("0: {:.0}%  1: {:.0}%  2: {:.0}%", pct(p[0]), pct(p[1]), pct(p[2])))]
+    }
 }
 
 /// Publishes a controller's inputs (SI) and accelerations as telemetry, for loggers and
-/// [`InputRecorder`].
+/// [`crate::training::InputRecorder`].
 pub fn publish_io(t: &mut Telemetry, inputs: &Inputs, accel: &Accelerations) {
     let values = [inputs.d_left, inputs.d_front, inputs.d_right, inputs.target_bearing, inputs.speed];
     for (channel, v) in channels::INPUTS.into_iter().zip(values) {
@@ -150,45 +154,4 @@ pub fn publish_io(t: &mut Telemetry, inputs: &Inputs, accel: &Accelerations) {
     }
     t.set(&channels::ACCEL_LEFT, accel.left);
     t.set(&channels::ACCEL_RIGHT, accel.right);
-}
-
-/// Records what a controller plugin published this period (`inputs/*` and `accel/*`, as the
-/// [`Navigator`] and the supervisor do) as a [`Dataset`]: attach it after that plugin. With the
-/// navigator, the desired outputs are the controller's own.
-#[derive(Clone, Debug, Default)]
-pub struct InputRecorder {
-    /// The samples recorded so far.
-    pub data: Dataset,
-}
-
-impl Plugin for InputRecorder {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        let t = &*ctx.telemetry;
-        let get = |channel: &Channel| t.get(channel).unwrap_or(f64::NAN);
-        let u = channels::INPUTS.map(get);
-        if u.iter().any(|v| v.is_nan()) {
-            return;
-        }
-        let inputs = Inputs { d_left: u[0], d_front: u[1], d_right: u[2], target_bearing: u[3], speed: u[4] };
-        let robot = ctx.sim.robot();
-        self.data.samples.push(TrainingSample {
-            time: ctx.sim.time(),
-            position: robot.position,
-            heading: robot.heading,
-            inputs,
-            desired: Accelerations { left: get(&channels::ACCEL_LEFT), right: get(&channels::ACCEL_RIGHT) },
-        });
-    }
-}
-
-/// The inputs `navigator` meets driving through `world` (one episode), as a dataset for
-/// [`crate::learn::prune::prune_behavioural`].
-pub fn record_inputs(
-    world: &World,
-    navigator: &mut Navigator,
-    sim: SimConfig,
-) -> Result<(Dataset, Outcome), SimError> {
-    let mut recorder = InputRecorder::default();
-    let outcome = Simulation::new(world, sim)?.run(&mut [navigator as &mut dyn Plugin, &mut recorder]);
-    Ok((recorder.data, outcome))
 }

@@ -1,9 +1,12 @@
 //! The paper's robot (Section III): geometry, sonar ring and the physical parameters of its drive,
-//! and its inputs and outputs ([`io`]), which the navigation algorithms use without the simulator.
+//! and its inputs and outputs ([`io`]); a controller is a [`Driver`], which sees only what the
+//! robot has ([`RobotContext`]), so the navigation algorithms build without the simulator.
 
+mod driver;
 pub mod io;
 pub mod noise;
 
+pub use driver::{Driver, RobotContext};
 pub use io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 
 /// Plate diameter 0.25 m.

@@ -29,7 +29,7 @@ use rapier2d::prelude::*;
 
 pub use crate::telemetry::{Channel, Telemetry};
 pub use metrics::{Contact, ContactWith, Outcome};
-pub use plugin::{ControlContext, Driver, Plugin};
+pub use plugin::{ControlContext, DriverPlugin, Plugin};
 pub use recorder::{Recorder, Snapshot};
 // The robot's inputs and outputs, which plugins read and write.
 pub use crate::robot::io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};

@@ -1,9 +1,11 @@
 //! The plugin interface: code that runs every control period (read sensors, command the wheels)
-//! and every physics step (observe). Control, logging and recording are all plugins.
+//! and every physics step (observe). Control, logging and recording are all plugins; a
+//! controller ([`Driver`]) is one through [`DriverPlugin`], which shows it only its robot's view,
+//! while loggers, recorders and metrics see the whole simulation.
 
 use super::Simulation;
 use super::metrics::Outcome;
-use crate::robot::WheelCommand;
+use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::telemetry::Telemetry;
 
 /// What a plugin sees and may change in a control period.
@@ -31,12 +33,30 @@ pub trait Plugin {
     fn on_finish(&mut self, _sim: &Simulation, _outcome: &Outcome) {}
 }
 
-/// A controller of the robot: a plugin that commands the wheels every control period, and says
-/// what it did (for a run's summary). Every controller `nfnav --controller` can choose is one.
-pub trait Driver: Plugin {
-    /// Lines for a run's summary (e.g. the time spent in each memory state).
-    fn report(&self) -> Vec<(&'static str, String)> {
-        Vec::new()
+impl ControlContext<'_> {
+    /// What the robot itself has this period: its readings, its sensors' stated errors, the
+    /// time and the control period, and the command, telemetry and stop it may set.
+    pub fn robot(&mut self) -> RobotContext<'_> {
+        RobotContext {
+            sensors: self.sim.sensors(),
+            sonar_noise: &self.sim.sensor_model().sonar,
+            time: self.sim.time(),
+            control_period: self.sim.control_dt(),
+            command: &mut *self.command,
+            telemetry: &mut *self.telemetry,
+            stop: &mut *self.stop,
+        }
+    }
+}
+
+/// A [`Driver`] on the simulated robot: the plugin that hands it its robot's view each control
+/// period and nothing else. `DriverPlugin(&mut navigator)` lends one, `DriverPlugin(boxed)`
+/// owns one.
+pub struct DriverPlugin<D>(pub D);
+
+impl<D: Driver> Plugin for DriverPlugin<D> {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        self.0.on_control(&mut ctx.robot());
     }
 }
 

@@ -49,8 +49,7 @@ use super::navigator::{publish_io, raw_inputs};
 use super::wheel_model::WheelSpeedModel;
 use crate::fuzzy::{Controller, Inputs};
 use crate::robot::io::{Odometry, WheelCommand};
-use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use crate::sim::{ControlContext, Plugin};
+use crate::robot::{Driver, MAX_WHEEL_SPEED, RobotContext, WHEEL_BASE};
 
 /// Wheel speed of the escape's turn on the spot, m/s.
 const ESCAPE_TURN_SPEED: f64 = 0.05;
@@ -226,11 +225,15 @@ impl RobustNavigator {
     }
 }
 
-impl Plugin for RobustNavigator {
-    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+impl Driver for RobustNavigator {
+    fn report(&self) -> Vec<(&'static str, String)> {
+        RobustNavigator::report(self)
+    }
+
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
         if !self.sensors_known {
             // What the sensors' datasheet says (their stated error model), never their errors.
-            let (sonar, dt) = (&ctx.sim.sensor_model().sonar, ctx.sim.control_dt());
+            let (sonar, dt) = (ctx.sonar_noise, ctx.control_period);
             self.approach = self
                 .config
                 .approach
@@ -242,10 +245,10 @@ impl Plugin for RobustNavigator {
             self.sensors_known = true;
         }
         let s = match &mut self.dropout {
-            Some(d) => d.bridge(ctx.sim.sensors()),
-            None => *ctx.sim.sensors(),
+            Some(d) => d.bridge(ctx.sensors),
+            None => *ctx.sensors,
         };
-        let (dt, now) = (ctx.sim.control_dt(), ctx.sim.time());
+        let (dt, now) = (ctx.control_period, ctx.time);
         // Dead reckoning over the period just ended, at the mean of its two wheel readings.
         if let Some(prev) = self.last_odometry.replace(s.odometry) {
             let mean = Odometry {

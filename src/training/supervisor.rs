@@ -8,8 +8,7 @@ use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
 use crate::sim::{ControlContext, Outcome, Plugin, SimConfig, SimError, Simulation, WheelCommand};
 use crate::world::{Point, World, wrap_angle};
 
-use super::navigator::{publish_io, raw_inputs};
-use super::wheel_model::WheelSpeedModel;
+use crate::nav::{WheelSpeedModel, publish_io, raw_inputs};
 
 /// How the supervisor follows the path.
 #[derive(Clone, Debug, PartialEq)]
