@@ -129,8 +129,8 @@ fn bug2_solves_a_maze_of_the_maze_suite() {
 /// Bug2 is complete in static worlds (Lumelsky & Stepanov): a wall across the M-line is got
 /// round whatever its length and angle and wherever the line crosses it. Where the line is met
 /// again the target is often beside or behind the robot, out of the sonars' view; Bug2 turns
-/// to look before it leaves (without that, 58 of 90 such walls ended in a false
-/// "unreachable").
+/// to look before it leaves (without that, most of these walls ended in a false
+/// "unreachable": 58 of 90 in a wider sweep of lengths, angles and crossing points).
 #[test]
 fn bug2_gets_round_a_wall_of_any_length_and_angle() {
     let mut failed = Vec::new();
@@ -156,6 +156,15 @@ fn bug2_gets_round_a_wall_of_any_length_and_angle() {
         }
     }
     assert!(failed.is_empty(), "{} of 48 walls not got round:\n{}", failed.len(), failed.join("\n"));
+}
+
+#[test]
+fn bug2_passing_its_hit_point_the_other_way_is_not_a_loop() {
+    // Maze 13 of the maze suite: after its second hit Bug2 came back near that hit point, and
+    // when any return within 0.3 m counted as the boundary coming back, the run ended
+    // "unreachable" after 141 s. Only a return the same way round counts now.
+    let maze = generate::generate(&Kind::default_named("maze").unwrap(), 1, 13).unwrap();
+    assert_reached_safely("bug2", &maze);
 }
 
 #[test]

@@ -71,9 +71,13 @@ pub struct Boundary {
     pub hit_distance: f64,
     /// Path travelled since the hit, m.
     pub travelled: f64,
-    /// No leave is tried again before this much path since the hit (one try per M-line
-    /// crossing), m.
-    pub next_try: f64,
+    /// A leave was tried and refused on this crossing of the M-line (one try per crossing: it
+    /// is cleared when the robot is off the line again).
+    pub tried_here: bool,
+    /// The heading with which the robot first left the hit point's neighbourhood: H has come
+    /// back only when it is reached again going the same way round, not when the boundary
+    /// passes it the other way (down the other side of a corridor).
+    pub departure: Option<f64>,
 }
 
 /// What Bug2 is doing.
@@ -105,6 +109,8 @@ pub enum Mode {
 /// Within this of the target's bearing (or of the heading to resume) a turn on the spot is
 /// done, rad.
 const FACED: f64 = 0.15;
+/// Headings within this of each other go the same way round a boundary, rad.
+const SAME_WAY: f64 = std::f64::consts::FRAC_PI_2;
 /// Targets within this bearing are in the front sonars' view (their cones reach about ±92°;
 /// the reading towards a bearing is the nearest sonar's), rad.
 const IN_VIEW: f64 = 1.05;
@@ -116,6 +122,8 @@ pub struct Bug2 {
     line: Option<(Point, Point)>,
     mode: Mode,
     last_position: Option<Point>,
+    /// The control period, s (a turn on the spot stops at its angle).
+    control_period: f64,
     /// Obstacles hit (boundaries followed).
     pub hits: u64,
 }
@@ -129,6 +137,7 @@ impl Bug2 {
             line: None,
             mode: Mode::ToGoal,
             last_position: None,
+            control_period: 0.1,
             hits: 0,
         }
     }
@@ -168,9 +177,9 @@ impl Bug2 {
         reading > self.config.hit_distance * 1.5 || reading > distance
     }
 
-    /// A turn on the spot towards `bearing` (robot frame).
-    fn turn_towards(bearing: f64) -> (f64, f64) {
-        (0.0, (MAX_TURN_RATE * 0.5).copysign(bearing))
+    /// A turn on the spot towards `bearing` (robot frame), no further than it in one period.
+    fn turn_towards(&self, bearing: f64) -> (f64, f64) {
+        (0.0, (MAX_TURN_RATE * 0.5).min(bearing.abs() / self.control_period).copysign(bearing))
     }
 
     /// The period's `(v, ω)`.
@@ -191,7 +200,8 @@ impl Bug2 {
                         hit: position,
                         hit_distance: distance,
                         travelled: 0.0,
-                        next_try: 0.0,
+                        tried_here: false,
+                        departure: None,
                     });
                     return (0.0, MAX_TURN_RATE * 0.5);
                 }
@@ -200,44 +210,50 @@ impl Bug2 {
             }
             Mode::Facing { mut boundary, back_to } => {
                 if bearing.abs() > FACED {
-                    return Self::turn_towards(bearing);
+                    return self.turn_towards(bearing);
                 }
                 if self.way_free(sonar, bearing, distance) {
                     self.mode = Mode::ToGoal;
                     return (0.0, to_goal);
                 }
                 // Blocked here: follow on, and try again at the next crossing.
-                boundary.next_try = boundary.travelled + 2.0 * c.line_tolerance + c.leave_margin;
+                boundary.tried_here = true;
                 self.mode = Mode::Resuming { boundary, heading: back_to };
-                Self::turn_towards(wrap_angle(back_to - heading))
+                self.turn_towards(wrap_angle(back_to - heading))
             }
             Mode::Resuming { boundary, heading: resume } => {
                 let left = wrap_angle(resume - heading);
                 if left.abs() > FACED {
-                    return Self::turn_towards(left);
+                    return self.turn_towards(left);
                 }
                 self.mode = Mode::Follow(boundary);
                 (0.0, 0.0)
             }
             Mode::Follow(mut b) => {
                 b.travelled += step;
-                self.mode = Mode::Follow(b);
                 let on_line = position.distance_to_segment(start, goal) < c.line_tolerance;
                 let nearer = distance < b.hit_distance - c.leave_margin;
-                if on_line && nearer && b.travelled > c.leave_margin && b.travelled >= b.next_try {
+                b.tried_here &= on_line;
+                let near_hit = position.distance(b.hit) < c.return_tolerance;
+                if !near_hit && b.departure.is_none() {
+                    b.departure = Some(heading);
+                }
+                self.mode = Mode::Follow(b);
+                if on_line && nearer && b.travelled > c.leave_margin && !b.tried_here {
                     if bearing.abs() > IN_VIEW {
                         // The sonars cannot tell whether the way is free: look.
                         self.mode = Mode::Facing { boundary: b, back_to: heading };
-                        return Self::turn_towards(bearing);
+                        return self.turn_towards(bearing);
                     }
                     if self.way_free(sonar, bearing, distance) {
                         self.mode = Mode::ToGoal;
                         return (0.0, to_goal);
                     }
-                    b.next_try = b.travelled + 2.0 * c.line_tolerance + c.leave_margin;
+                    b.tried_here = true;
                     self.mode = Mode::Follow(b);
                 }
-                if b.travelled > c.loop_length && position.distance(b.hit) < c.return_tolerance {
+                let same_way = b.departure.is_some_and(|d| wrap_angle(heading - d).abs() < SAME_WAY);
+                if b.travelled > c.loop_length && near_hit && same_way {
                     self.mode = Mode::Unreachable;
                     return (0.0, 0.0);
                 }
@@ -261,6 +277,7 @@ impl Bug2 {
 impl Driver for Bug2 {
     fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
         let s = *ctx.sensors;
+        self.control_period = ctx.control_period;
         let (pose, target) = self.odometer.update(&s, ctx.control_period);
         let (v, w) = self.decide(pose.position, pose.heading, target, &s.sonar);
         *ctx.command = WheelCommand::from_motion(v, w);
@@ -311,6 +328,35 @@ mod tests {
             bug.decide(Point::new(p.0, p.1), 0.0, goal, &side);
         }
         assert!(bug.unreachable());
+    }
+
+    /// The hit point passed the other way round (down the other side of a dead end) is not
+    /// the boundary coming back; reached again the same way round, it is.
+    #[test]
+    fn the_hit_point_comes_back_only_the_same_way_round() {
+        let goal = Point::new(0.0, 5.0);
+        let clear = [MAX_RANGE; 9];
+        let mut wall = clear;
+        wall[4] = 0.3;
+        let mut side = clear;
+        side[0] = 0.3;
+        let up = std::f64::consts::FRAC_PI_2;
+        let mut bug = Bug2::new(Bug2Config::default());
+        bug.decide(Point::new(0.0, 0.0), up, goal, &clear);
+        bug.decide(Point::new(0.0, 1.0), up, goal, &wall);
+        // Away west along a wall, heading west, then back east past H on the other side.
+        for x in [-0.5, -1.0, -1.5, -2.0] {
+            bug.decide(Point::new(x, 1.0), std::f64::consts::PI, goal, &side);
+        }
+        for x in [-1.5, -1.0, -0.5, -0.1, 0.1] {
+            bug.decide(Point::new(x, 0.85), 0.0, goal, &side);
+        }
+        assert!(matches!(bug.mode(), Mode::Follow(_)), "passed the other way: {:?}", bug.mode());
+        // Round and back west through H: it has come back.
+        for p in [(0.5, 0.85), (0.5, 1.2), (0.1, 1.0)] {
+            bug.decide(Point::new(p.0, p.1), std::f64::consts::PI, goal, &side);
+        }
+        assert!(bug.unreachable(), "{:?}", bug.mode());
     }
 
     /// Back on the M-line with the target beside the robot (out of the sonars' view), Bug2
