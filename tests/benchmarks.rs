@@ -404,6 +404,14 @@ fn the_slurm_and_kubernetes_scripts_shard_and_merge() {
         let env = [("JOB_COMPLETION_INDEX", i.to_string()), ("SHARDS", "2".to_string())];
         script("deploy/k8s/shard.sh", &env, &k8s, &[suite.to_str().unwrap()]);
     }
+    // A pod retried for index 0 (its predecessor killed after one record) continues the file.
+    let file = k8s.join("shard_0.jsonl");
+    let first = std::fs::read_to_string(&file).unwrap().lines().next().unwrap().to_string();
+    std::fs::write(&file, format!("{first}\n")).unwrap();
+    let env = [("JOB_COMPLETION_INDEX", "0".to_string()), ("SHARDS", "2".to_string())];
+    script("deploy/k8s/shard.sh", &env, &k8s, &[suite.to_str().unwrap()]);
+    let again = std::fs::read_to_string(&file).unwrap();
+    assert!(again.starts_with(&format!("{first}\n")) && again.lines().count() > 1, "kept, wall time and all");
     assert_eq!(script("deploy/k8s/summarize.sh", &[], &k8s, &[]), whole);
 }
 

@@ -8,7 +8,13 @@ nfnav=${NFNAV:-nfnav}
 out=${RESULTS:-/results}
 mkdir -p "$out"
 [ "$#" -gt 0 ] || set -- benches/suites/barn.ron
+file="$out/shard_${JOB_COMPLETION_INDEX}.jsonl"
+# A pod retried for its index (backoffLimitPerIndex) finds its predecessor's file and
+# continues it; RESUME=0 starts every pod afresh.
+if [ -f "$file" ] && [ "${RESUME:-1}" = 1 ]; then
+  set -- "$@" --resume
+fi
 exec "$nfnav" bench "$@" \
   --jobs "${JOBS:-1}" \
   --shard "${JOB_COMPLETION_INDEX}/${SHARDS}" \
-  --out "$out/shard_${JOB_COMPLETION_INDEX}.jsonl"
+  --out "$file"
