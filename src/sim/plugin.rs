@@ -36,7 +36,7 @@ pub trait Plugin {
 impl ControlContext<'_> {
     /// What the robot itself has this period: its readings, its sensors' stated errors, the
     /// time and the control period, and the command, telemetry and stop it may set.
-    pub fn robot(&mut self) -> RobotContext<'_> {
+    pub fn robot_view(&mut self) -> RobotContext<'_> {
         RobotContext {
             sensors: self.sim.sensors(),
             sonar_noise: &self.sim.sensor_model().sonar,
@@ -56,7 +56,7 @@ pub struct DriverPlugin<D>(pub D);
 
 impl<D: Driver> Plugin for DriverPlugin<D> {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        self.0.on_control(&mut ctx.robot());
+        self.0.on_control(&mut ctx.robot_view());
     }
 }
 
