@@ -491,13 +491,14 @@ fn resuming_refuses_another_runs_file() {
     let suite = runnable_suite(dir.path());
     let file = dir.path().join("r.jsonl");
     let f = file.to_str().unwrap();
-    let (ok, _, err) = nfnav(&["bench", &suite, "--out", f], "");
+    // One thread, so that the lines are in episode order (a_open first).
+    let (ok, _, err) = nfnav(&["bench", &suite, "--jobs", "1", "--out", f], "");
     assert!(ok, "{err}");
     let before = std::fs::read_to_string(&file).unwrap();
     for (extra, why) in [
         (&["--controller", "vfh"][..], "a record of navigator `paper"),
         (&["--seeds", "2"][..], "a record of a benchmark of 2 episodes, this one has 4"),
-        (&["--seed", "7"][..], "a_open.ron of suite"),
+        (&["--seed", "7"][..], "episode 0 was "),
         (&["--shard", "1/2"][..], "a record of shard 0/1, this run is shard 1/2"),
     ] {
         let mut args = vec!["bench", &suite, "--out", f, "--resume"];
