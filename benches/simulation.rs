@@ -13,10 +13,11 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use neurofuzzy_nav::fuzzy::Controller;
+use neurofuzzy_nav::geometry::Point;
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
-use neurofuzzy_nav::world::{Motion, Obstacle, Point, RobotStart, World};
+use neurofuzzy_nav::world::{Motion, Obstacle, RobotStart, World};
 use paired::paired;
 
 mod paired;

@@ -67,6 +67,9 @@ pub enum ControllerError {
     /// A strategy to switch off that the robust navigator does not have.
     #[error("the robust navigator has no strategy `{0}` (it has: {list})", list = RobustConfig::STRATEGIES.join(", "))]
     UnknownStrategy(String),
+    /// The robust navigator's strategies do not fit together.
+    #[error(transparent)]
+    Robust(#[from] crate::nav::robust::ConfigError),
     /// Options that apply to another controller.
     #[error("{0}")]
     Misplaced(String),
@@ -96,7 +99,7 @@ fn robust(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
     for s in &c.without {
         config = config.without(s).ok_or_else(|| ControllerError::UnknownStrategy(s.clone()))?;
     }
-    Ok(Box::new(RobustNavigator::new(c.fuzzy.clone(), config)))
+    Ok(Box::new(RobustNavigator::new(c.fuzzy.clone(), config)?))
 }
 
 /// Every controller, by name.

@@ -37,39 +37,41 @@
 //! line.
 //!
 //! The pure core (no physics; usable on a real robot):
+//! - [`geometry`]: points, angles and polylines of the plane, which everything else shares.
 //! - [`fuzzy`]: the controller (membership functions, Table I, eq 15/20 parameters, inference,
 //!   FLL export).
 //! - [`learn`]: LMS tuning of the membership centres from a demonstration and redundant-rule
 //!   suppression (Sections II-D/E).
-//! - [`robot`]: the paper's robot geometry, our physical parameters, its inputs and outputs
-//!   ([`robot::io`]) as navigation algorithms see them, and the [`robot::Driver`] seam: all a
-//!   controller sees each period is a [`robot::RobotContext`].
+//! - [`robot`]: the paper's robot geometry, its sonar ring, our physical parameters, its inputs
+//!   and outputs as navigation algorithms see them ([`robot::Sensors`], [`robot::WheelCommand`]),
+//!   and the [`robot::Driver`] seam: all a controller sees each period is a
+//!   [`robot::RobotContext`], and before the first a [`robot::Datasheet`].
 //!
-//! Navigation, on the robot's inputs and outputs only (none of it uses the simulator):
+//! Navigation, on the robot's inputs and outputs only (none of it imports the simulator; a test
+//! checks the imports):
 //! - [`nav`]: the controller as a per-control-period driver, the wheel-speed models, the state
-//!   memory (Section II-F), and the telemetry channels they publish.
-//!
-//! - [`controllers`]: every controller by name (`--controller`): `paper`, `robust` (the paper's
-//!   controller with strategies beyond the paper, [`nav::robust`]) and the classical
-//!   [`baselines`] (Bug2, VFH+, DWA, APF) on the same robot and sensors.
+//!   memory (Section II-F), dead reckoning and the echo map, the robust navigator
+//!   ([`nav::robust`], an ordered list of strategies) and the telemetry channels they publish.
+//! - [`baselines`]: the classical navigators (Bug2, VFH+, DWA, APF) on the same robot and sensors.
+//! - [`controllers`]: every controller by name (`--controller`).
+//! - [`telemetry`]: named values and modes on typed channels, from controllers to loggers.
 //!
 //! Simulation and its data:
 //! - [`world`]: worlds as RON files (obstacles, movers, targets), validated with located errors.
 //! - [`sim`]: the simulator on Rapier 2D: the robot on two wheel joints, sonar cone queries,
-//!   plugins (a driver is one through [`sim::DriverPlugin`]), episode metrics.
+//!   plugins (a driver is one through [`sim::DriverPlugin`]), episode metrics, measures on
+//!   recorded paths ([`sim::trajectory`]).
 //! - [`training`]: the supervisor that demonstrates a path (Fig 10) and the recorder of a
 //!   controller's inputs: training data, made with the simulation's ground truth.
-//! - [`telemetry`]: named values on typed channels, from controllers to loggers.
 //! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with its layouts.
-//! - [`trajectory`]: measures on recorded paths (smoothness, Hausdorff distance).
 //! - [`ron_file`]: RON files with errors that name the file, line and column.
+//! - [`prelude`]: the common imports of a program that runs the simulator.
 //!
 //! Benchmarks:
-//! - [`suite`]: suites of worlds (directories, files, manifests with generators).
-//! - [`generate`]: seeded clutter, trap, maze and crossing worlds.
-//! - [`barn`]: BARN's worlds imported from its Gazebo files.
+//! - [`bench`](mod@bench): episodes in parallel, records, summaries, shards, and where their
+//!   worlds come from: suite manifests ([`bench::suite`]), seeded generators
+//!   ([`bench::generate`]) and BARN's imported worlds ([`bench::barn`]).
 //! - [`planner`]: the shortest path of the robot's disc, the benchmarks' yardstick.
-//! - [`bench`](mod@bench): episodes in parallel, records, summaries, shards.
 //!
 //! Conventions: SI units (m, s, rad) at every API; angles counter-clockwise positive; robot frame
 //! x forward, y left (ROS REP-103). The paper's units (cm, degrees with negative = left) exist only
@@ -83,21 +85,19 @@
 
 #![deny(missing_docs)]
 
-pub mod barn;
 pub mod baselines;
 pub mod bench;
 pub mod controllers;
 pub mod fuzzy;
-pub mod generate;
+pub mod geometry;
 pub mod learn;
 pub mod nav;
 pub mod planner;
+pub mod prelude;
 pub mod rerun_log;
 pub mod robot;
 pub mod ron_file;
 pub mod sim;
-pub mod suite;
 pub mod telemetry;
 pub mod training;
-pub mod trajectory;
 pub mod world;

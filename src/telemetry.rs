@@ -23,6 +23,20 @@ impl Channel {
     }
 }
 
+/// A value that is one of a few named states (a navigator's mode), published on a channel as
+/// its number: state `k` of [`Mode::STATES`] is `k`, so plots step between them and readers get
+/// the state back with [`Telemetry::mode`].
+pub trait Mode: Copy + PartialEq + 'static {
+    /// Every state, in the order of their numbers.
+    const STATES: &'static [Self];
+    /// The state's name, for legends and traces.
+    fn name(self) -> &'static str;
+    /// The state's number on its channel.
+    fn number(self) -> f64 {
+        Self::STATES.iter().position(|s| *s == self).expect("every state is in STATES") as f64
+    }
+}
+
 /// The values published in one control period: scalars and arrays, by channel.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Telemetry {
@@ -46,6 +60,15 @@ impl Telemetry {
     /// The scalar published on `channel` this period.
     pub fn get(&self, channel: &Channel) -> Option<f64> {
         self.scalars.iter().find(|(c, _)| c.name == channel.name).map(|(_, v)| *v)
+    }
+    /// Publishes (or replaces) a mode, as its number.
+    pub fn set_mode<M: Mode>(&mut self, channel: &'static Channel, mode: M) {
+        self.set(channel, mode.number());
+    }
+    /// The mode published on `channel` this period.
+    pub fn mode<M: Mode>(&self, channel: &Channel) -> Option<M> {
+        let k = self.get(channel)?;
+        M::STATES.iter().copied().find(|s| s.number() == k)
     }
     /// Publishes (or replaces) an array, reusing its buffer.
     pub fn set_array(&mut self, channel: &'static Channel, values: &[f64]) {
@@ -91,5 +114,30 @@ mod tests {
         t.clear();
         assert_eq!((t.get(&A), t.array(&B)), (None, None));
         assert_eq!(A.group(), "g");
+    }
+
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    enum Light {
+        Red,
+        Green,
+    }
+    impl Mode for Light {
+        const STATES: &'static [Self] = &[Light::Red, Light::Green];
+        fn name(self) -> &'static str {
+            match self {
+                Light::Red => "red",
+                Light::Green => "green",
+            }
+        }
+    }
+
+    #[test]
+    fn a_mode_is_published_as_its_number_and_read_back() {
+        let mut t = Telemetry::default();
+        assert_eq!(t.mode::<Light>(&A), None);
+        t.set_mode(&A, Light::Green);
+        assert_eq!((t.get(&A), t.mode(&A)), (Some(1.0), Some(Light::Green)));
+        t.set(&A, 7.0);
+        assert_eq!(t.mode::<Light>(&A), None, "no state of that number");
     }
 }

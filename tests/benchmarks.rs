@@ -5,12 +5,13 @@ mod support;
 
 use std::path::Path;
 
-use neurofuzzy_nav::barn;
+use neurofuzzy_nav::bench::barn;
+use neurofuzzy_nav::bench::generate::{self, Kind};
 use neurofuzzy_nav::bench::{Record, Status, Summary};
-use neurofuzzy_nav::generate::{self, Kind};
+use neurofuzzy_nav::geometry::{Point, polyline_length};
 use neurofuzzy_nav::planner::{self, PlanError, PlannerConfig};
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::world::{Motion, Obstacle, Point, World, polyline_length};
+use neurofuzzy_nav::world::{Motion, Obstacle, World};
 use support::{nfnav, repo, world_from};
 
 fn fixture(name: &str) -> std::path::PathBuf {
@@ -369,7 +370,8 @@ fn bad_benchmark_arguments_fail_before_any_episode() {
 #[test]
 fn the_shipped_suites_load() {
     for (name, worlds) in [("paper", 6), ("barn", 300)] {
-        let s = neurofuzzy_nav::suite::Suite::load(&repo(&format!("benches/suites/{name}.ron"))).unwrap();
+        let s =
+            neurofuzzy_nav::bench::suite::Suite::load(&repo(&format!("worlds/suites/{name}.ron"))).unwrap();
         assert_eq!(s.worlds.len(), worlds, "{name}");
         assert!(s.worlds.iter().all(|w| w.world.is_ok()), "{name}");
     }

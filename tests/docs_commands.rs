@@ -23,7 +23,7 @@
 //!   exactly the block.
 //!
 //! The inline commands of whole benchmarks quoted beside the figures (`` `nfnav bench
-//! benches/suites/… --controller robust` ``) are checked the same way, when they are concrete
+//! worlds/suites/… --controller robust` ``) are checked the same way, when they are concrete
 //! (no placeholder such as `SUITE.ron` or `[--a | --b]`). The README's Rust block must be the one
 //! the crate documentation opens with, which `cargo test` runs as a doctest.
 //!
@@ -104,13 +104,12 @@ fn is_shell(info: &str) -> bool {
     matches!(info, "sh" | "bash" | "console" | "shell")
 }
 
-/// The page's scratch directory: the crate's worlds and suites where the commands expect them.
+/// The page's scratch directory: the crate's worlds (with the suites and noise profiles) where
+/// the commands expect them.
 fn scratch() -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("scratch directory");
-    for name in ["worlds", "benches"] {
-        #[cfg(unix)]
-        std::os::unix::fs::symlink(Path::new(ROOT).join(name), dir.path().join(name)).expect("link");
-    }
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(Path::new(ROOT).join("worlds"), dir.path().join("worlds")).expect("link");
     let bin = dir.path().join(".bin");
     std::fs::create_dir(&bin).expect("bin directory");
     #[cfg(unix)]
@@ -271,7 +270,7 @@ fn bench_checks(command: &str, dir: &Path) -> Result<(String, Vec<String>), Stri
         rest = more;
     }
     let options = rest.join(" ");
-    Ok((format!("nfnav bench benches/suites/paper.ron {options} --dry-run"), suites))
+    Ok((format!("nfnav bench worlds/suites/paper.ron {options} --dry-run"), suites))
 }
 
 /// A page's benchmark commands: the lines of its dry-run blocks and its concrete inline ones.

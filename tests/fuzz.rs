@@ -372,7 +372,7 @@ fn vanishing_obstacles_and_zero_length_paths_run() {
         60.0,
     );
     assert!(o.reached, "{o:?}");
-    assert_eq!(sim.target_position(), neurofuzzy_nav::world::Point::new(3.0, 0.0));
+    assert_eq!(sim.target_position(), neurofuzzy_nav::geometry::Point::new(3.0, 0.0));
 }
 
 #[test]
@@ -424,7 +424,7 @@ fn files_that_are_not_utf8_name_the_first_bad_byte() {
         std::fs::write(&path, bytes).unwrap();
         let e = match name {
             "world.ron" => World::load(&path).err().map(|e| e.to_string()),
-            "suite.ron" => neurofuzzy_nav::suite::Suite::load(&path).err().map(|e| e.to_string()),
+            "suite.ron" => neurofuzzy_nav::bench::suite::Suite::load(&path).err().map(|e| e.to_string()),
             _ => Params::load(&path).err().map(|e| e.to_string()),
         }
         .expect("not UTF-8: refused");

@@ -8,14 +8,15 @@ mod support;
 
 use neurofuzzy_nav::fuzzy::TUNABLE;
 use neurofuzzy_nav::fuzzy::{Controller, Params, RuleBase};
+use neurofuzzy_nav::geometry::Point;
 use neurofuzzy_nav::learn::gradient::{RuleIndex, sample_gradient};
 use neurofuzzy_nav::learn::prune::{self, TABLE_III};
 use neurofuzzy_nav::learn::{self, CentreOrder, Dataset, TrainConfig};
 use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::sim::trajectory::{self, RobotPose};
 use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::training::{SupervisorConfig, demonstrate, record_inputs};
-use neurofuzzy_nav::trajectory::{self, RobotPose};
-use neurofuzzy_nav::world::{Point, World};
+use neurofuzzy_nav::world::World;
 
 fn training_world() -> World {
     support::world("training")

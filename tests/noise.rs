@@ -5,12 +5,11 @@ mod support;
 
 use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::nav::dead_reckoning::DeadReckoning;
+use neurofuzzy_nav::robot::WheelCommand;
 use neurofuzzy_nav::robot::noise::{FaultKind, NoiseModel, OdometryNoise, SonarFault, SonarNoise};
 use neurofuzzy_nav::robot::sonar::MAX_RANGE;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{
-    ControlContext, DriverPlugin, Plugin, Recorder, SimConfig, Simulation, WheelCommand,
-};
+use neurofuzzy_nav::sim::{ControlContext, DriverPlugin, Plugin, Recorder, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 /// The robot at the origin facing +x, the target far away, and `obstacles`.
@@ -207,16 +206,16 @@ fn the_command_line_takes_the_same_options() {
 
 #[test]
 fn the_shipped_noise_files_load() {
-    let typical = NoiseModel::load(&support::repo("benches/noise/typical.ron")).unwrap();
-    assert_eq!(typical, NoiseModel::typical(), "benches/noise/typical.ron should be --noise typical");
-    let failing = NoiseModel::load(&support::repo("benches/noise/failing_sonars.ron")).unwrap();
+    let typical = NoiseModel::load(&support::repo("worlds/noise/typical.ron")).unwrap();
+    assert_eq!(typical, NoiseModel::typical(), "worlds/noise/typical.ron should be --noise typical");
+    let failing = NoiseModel::load(&support::repo("worlds/noise/failing_sonars.ron")).unwrap();
     assert_eq!(failing.faults.len(), 2);
     assert_eq!(NoiseModel { faults: vec![], ..failing }, NoiseModel::typical());
 }
 
 #[test]
 fn the_noise_term_files_are_the_typical_profile_with_terms_zeroed() {
-    // benches/noise/terms/: the README's "which part of the noise" tables run these. Each field
+    // worlds/noise/terms/: the README's "which part of the noise" tables run these. Each field
     // is either the typical profile's or zero (None), and the names say which are kept.
     let t = NoiseModel::typical();
     // Which of the typical profile's terms each file keeps: range noise, missed echoes,
@@ -230,7 +229,7 @@ fn the_noise_term_files_are_the_typical_profile_with_terms_zeroed() {
         (range, missed, specular, odo)
     };
     let mut names = Vec::new();
-    for entry in std::fs::read_dir(support::repo("benches/noise/terms")).unwrap() {
+    for entry in std::fs::read_dir(support::repo("worlds/noise/terms")).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
         let m = NoiseModel::load(&path).unwrap();
@@ -280,7 +279,7 @@ fn the_paper_navigator_still_leaves_the_u_trap_with_typical_noise() {
         let outcome = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]);
         let end = sim.robot().position;
         assert!(outcome.reached && outcome.collisions == 0, "seed {seed}: {outcome:?}");
-        assert!(end.distance(neurofuzzy_nav::world::Point::new(17.0, 10.0)) <= 0.2 + 1e-9, "{end:?}");
+        assert!(end.distance(neurofuzzy_nav::geometry::Point::new(17.0, 10.0)) <= 0.2 + 1e-9, "{end:?}");
     }
 }
 

@@ -2,8 +2,9 @@
 
 mod support;
 
+use neurofuzzy_nav::robot::WheelCommand;
 use neurofuzzy_nav::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use neurofuzzy_nav::sim::{ControlContext, DriverPlugin, Plugin, SimConfig, Simulation, WheelCommand};
+use neurofuzzy_nav::sim::{ControlContext, DriverPlugin, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 fn open_world(extra: &str) -> World {

@@ -76,7 +76,7 @@ fn submit_started(cluster: &Cluster, work: &Path, nfnav: &Path, shards: u32, res
     Command::new("timeout")
         .args(["300", "bash"])
         .arg(repo("deploy/slurm/submit.sh"))
-        .arg(repo("benches/suites/paper.ron"))
+        .arg(repo("worlds/suites/paper.ron"))
         .current_dir(work)
         .env("SLURM_CONF", cluster.conf())
         .env("NFNAV", nfnav)
@@ -127,7 +127,7 @@ fn a_slurm_array_merges_to_the_unsharded_run_and_reports_a_failed_shard() {
     }
     let started = Instant::now();
     let bin = PathBuf::from(env!("CARGO_BIN_EXE_nfnav"));
-    let (ok, whole, err) = nfnav(&["bench", repo("benches/suites/paper.ron").to_str().unwrap()], "");
+    let (ok, whole, err) = nfnav(&["bench", repo("worlds/suites/paper.ron").to_str().unwrap()], "");
     assert!(ok, "{err}");
     let unsharded = started.elapsed();
 

@@ -142,8 +142,9 @@ fn nfnav_check_validates_and_describes() {
 
 #[test]
 fn a_world_built_in_code_is_checked_like_a_parsed_one() {
+    use neurofuzzy_nav::geometry::Point;
     use neurofuzzy_nav::sim::{SimConfig, SimError, Simulation};
-    use neurofuzzy_nav::world::{Place, Point, WorldError};
+    use neurofuzzy_nav::world::{Place, WorldError};
     let good = World::from_ron(SAMPLE, "u_trap.ron".as_ref()).unwrap();
     // An empty path (the parser would have said "at least 2 points"): an error, not a panic.
     let mut w = good.clone();

@@ -20,7 +20,7 @@ spec:
       containers:
         - name: bench
           image: nfnav:latest # built from deploy/Containerfile
-          command: ["/opt/nfnav/deploy/k8s/shard.sh", "benches/suites/barn.ron"]
+          command: ["/opt/nfnav/deploy/k8s/shard.sh", "worlds/suites/barn.ron"]
           workingDir: /opt/nfnav
           env:
             - name: SHARDS

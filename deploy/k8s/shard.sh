@@ -7,7 +7,7 @@ set -eu
 nfnav=${NFNAV:-nfnav}
 out=${RESULTS:-/results}
 mkdir -p "$out"
-[ "$#" -gt 0 ] || set -- benches/suites/barn.ron
+[ "$#" -gt 0 ] || set -- worlds/suites/barn.ron
 file="$out/shard_${JOB_COMPLETION_INDEX}.jsonl"
 # A pod retried for its index (backoffLimitPerIndex) finds its predecessor's file and
 # continues it; RESUME=0 starts every pod afresh.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One shard of a benchmark per Slurm array task. Submit with deploy/slurm/submit.sh, or:
-#   sbatch --array=0-99%50 deploy/slurm/bench.sbatch benches/suites/barn.ron
+#   sbatch --array=0-99%50 deploy/slurm/bench.sbatch worlds/suites/barn.ron
 # Each task runs every N-th episode from its index (N = the array's task count) and writes
 # results/shard_<index>.jsonl; deploy/slurm/summarize.sbatch merges them. A task with no
 # episodes (more tasks than episodes) writes nothing and succeeds. A preempted or failed task
@@ -20,7 +20,7 @@ nfnav=${NFNAV:-nfnav}
 out=${RESULTS:-results}
 mkdir -p "$out"
 # Arguments: the suites and any navigator options of `nfnav bench` (default: the BARN suite).
-[ "$#" -gt 0 ] || set -- benches/suites/barn.ron
+[ "$#" -gt 0 ] || set -- worlds/suites/barn.ron
 resume=()
 if [ "${SLURM_RESTART_COUNT:-0}" -gt 0 ] || [ "${RESUME:-0}" = 1 ]; then
   resume=(--resume)

@@ -2,7 +2,7 @@
 # A one-node Slurm cluster on this machine, to try the job array without a real cluster:
 #   sudo deploy/slurm/local-cluster.sh up       # installs Slurm and munge if missing, starts them
 #   export SLURM_CONF=/tmp/nfnav-slurm/slurm.conf   # as `up` prints; then sbatch, squeue, sinfo
-#   SHARDS=4 deploy/slurm/submit.sh benches/suites/paper.ron
+#   SHARDS=4 deploy/slurm/submit.sh worlds/suites/paper.ron
 #   sudo deploy/slurm/local-cluster.sh down     # stops what `up` started
 # `install` only installs the packages (Debian's slurmctld, slurmd, slurm-client, munge).
 # Needs root (Slurm's node daemon runs jobs as their users) and Debian's packages; no systemd.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Submits a benchmark as a job array of SHARDS tasks (at most PARALLEL at once) and its summary
 # as a job that runs once every task has succeeded:
-#   SHARDS=100 PARALLEL=50 deploy/slurm/submit.sh benches/suites/barn.ron --seeds 10
+#   SHARDS=100 PARALLEL=50 deploy/slurm/submit.sh worlds/suites/barn.ron --seeds 10
 # The arguments are `nfnav bench`'s (suites and navigator options). The array never has more
 # tasks than the benchmark has episodes. Logs go to logs/, records and the summary to results/
 # (RESULTS) of the directory it is called from, where the jobs run.

@@ -9,10 +9,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{EchoMemory, MAX_TURN_RATE, Odometer};
+use super::{EchoMemory, MAX_TURN_RATE};
+use crate::geometry::{Point, wrap_angle};
+use crate::nav::dead_reckoning::Odometer;
 use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::world::{Point, wrap_angle};
 
 /// Settings of the potential field.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

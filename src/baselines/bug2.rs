@@ -13,11 +13,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{MAX_TURN_RATE, Odometer};
+use super::MAX_TURN_RATE;
+use crate::geometry::{Point, wrap_angle};
+use crate::nav::dead_reckoning::Odometer;
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
+use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS, Readings};
 use crate::robot::{Driver, RobotContext, WheelCommand};
-use crate::world::{Point, wrap_angle};
 
 /// Settings of Bug2.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -154,7 +155,7 @@ impl Bug2 {
 
     /// The perpendicular distance to a wall on the right from the robot's centre (sonars at
     /// −80°, −60°, −40°), m; infinite when none is in range.
-    fn right_wall(sonar: &[f64; 9]) -> f64 {
+    fn right_wall(sonar: &Readings) -> f64 {
         (0..3)
             .filter(|&i| sonar[i] < MAX_RANGE)
             .map(|i| (RING_RADIUS + sonar[i]) * ANGLES_DEG[i].to_radians().sin().abs())
@@ -162,7 +163,7 @@ impl Bug2 {
     }
 
     /// The sonar reading nearest the direction `bearing` (robot frame, rad).
-    fn reading_towards(sonar: &[f64; 9], bearing: f64) -> f64 {
+    fn reading_towards(sonar: &Readings, bearing: f64) -> f64 {
         let i = ANGLES_DEG
             .iter()
             .enumerate()
@@ -172,7 +173,7 @@ impl Bug2 {
     }
 
     /// Whether the way towards the target (at `bearing`, `distance` away) is free of echoes.
-    fn way_free(&self, sonar: &[f64; 9], bearing: f64, distance: f64) -> bool {
+    fn way_free(&self, sonar: &Readings, bearing: f64, distance: f64) -> bool {
         let reading = Self::reading_towards(sonar, bearing);
         reading > self.config.hit_distance * 1.5 || reading > distance
     }
@@ -183,7 +184,7 @@ impl Bug2 {
     }
 
     /// The period's `(v, ω)`.
-    fn decide(&mut self, position: Point, heading: f64, target: Point, sonar: &[f64; 9]) -> (f64, f64) {
+    fn decide(&mut self, position: Point, heading: f64, target: Point, sonar: &Readings) -> (f64, f64) {
         let c = self.config;
         let (start, goal) = *self.line.get_or_insert((position, target));
         let step = self.last_position.replace(position).map_or(0.0, |p| p.distance(position));

@@ -12,44 +12,22 @@ pub mod vfh;
 
 use std::collections::VecDeque;
 
-use crate::nav::dead_reckoning::{DeadReckoning, OdomPose};
-use crate::robot::io::{Odometry, Sensors};
-use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
+use crate::geometry::Point;
+use crate::nav::dead_reckoning::OdomPose;
+use crate::robot::sonar::{self, MAX_RANGE, MIN_RANGE, Readings};
 use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use crate::world::Point;
 
 /// The largest turn rate of the drive (one wheel forwards, one backwards at full speed), rad/s.
 pub const MAX_TURN_RATE: f64 = 2.0 * MAX_WHEEL_SPEED / WHEEL_BASE;
 
-/// The pose by dead reckoning, updated every control period from the odometer (at the mean of
-/// the period's two readings), and where the target is in that frame.
-#[derive(Clone, Debug, Default)]
-pub struct Odometer {
-    reckoning: DeadReckoning,
-    last: Option<Odometry>,
-}
-
-impl Odometer {
-    /// Takes the period's readings; returns the pose and the target's position.
-    pub fn update(&mut self, s: &Sensors, dt: f64) -> (OdomPose, Point) {
-        if let Some(prev) = self.last.replace(s.odometry) {
-            let mean = Odometry {
-                left: 0.5 * (prev.left + s.odometry.left),
-                right: 0.5 * (prev.right + s.odometry.right),
-            };
-            self.reckoning.update(mean, dt);
-        }
-        (self.reckoning.pose(), self.reckoning.target(s.target))
-    }
-}
-
 /// Where each sonar's echo is, odometry frame: on the cone's axis at the reading (the one
 /// point a single reading gives). Readings at the maximum range (no echo) give none.
-pub fn echo_points(pose: OdomPose, sonar: &[f64; 9]) -> impl Iterator<Item = Point> + '_ {
-    ANGLES_DEG.iter().zip(sonar).filter(|(_, d)| **d < MAX_RANGE && **d >= MIN_RANGE).map(move |(a, &d)| {
-        let a = a.to_radians();
-        pose.to_odom(Point::from_angle(a) * RING_RADIUS + Point::from_angle(a) * d)
-    })
+pub fn echo_points(pose: OdomPose, sonar: &Readings) -> impl Iterator<Item = Point> + '_ {
+    sonar
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| **d < MAX_RANGE && **d >= MIN_RANGE)
+        .map(move |(i, &d)| pose.to_odom(sonar::echo(i, d)))
 }
 
 /// Echo points kept for a while, by dead reckoning.
@@ -66,7 +44,7 @@ impl EchoMemory {
     }
 
     /// Adds the sweep's echoes at time `now` and forgets the old ones.
-    pub fn update(&mut self, pose: OdomPose, sonar: &[f64; 9], now: f64) {
+    pub fn update(&mut self, pose: OdomPose, sonar: &Readings, now: f64) {
         self.points.extend(echo_points(pose, sonar).map(|p| (now, p)));
         while self.points.front().is_some_and(|(t, _)| now - t > self.keep_for) {
             self.points.pop_front();

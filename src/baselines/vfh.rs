@@ -16,12 +16,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{MAX_TURN_RATE, Odometer};
+use super::MAX_TURN_RATE;
+use crate::geometry::{Point, wrap_angle};
 use crate::nav::dead_reckoning::OdomPose;
-use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, MIN_RANGE, RING_RADIUS};
+use crate::nav::dead_reckoning::Odometer;
+use crate::robot::sonar::{self, MAX_RANGE, MIN_RANGE, Readings};
 use crate::robot::{Driver, RobotContext, WheelCommand};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::world::{Point, wrap_angle};
 
 /// Settings of VFH+.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -116,11 +117,11 @@ impl Vfh {
     }
 
     /// HIMM's update along each sonar's axis.
-    fn sense(&mut self, pose: OdomPose, sonar: &[f64; 9]) {
+    fn sense(&mut self, pose: OdomPose, sonar: &Readings) {
         let c = self.config;
-        for (a, &d) in ANGLES_DEG.iter().zip(sonar) {
-            let dir = Point::from_angle(pose.heading + a.to_radians());
-            let origin = pose.to_odom(Point::from_angle(a.to_radians()) * RING_RADIUS);
+        for (i, &d) in sonar.iter().enumerate() {
+            let dir = Point::from_angle(pose.heading + sonar::axis(i));
+            let origin = pose.to_odom(sonar::mount(i));
             let echo = (MIN_RANGE..MAX_RANGE).contains(&d);
             let steps = (d / c.cell).floor() as usize;
             for k in 0..steps.saturating_sub(1) {

@@ -13,9 +13,12 @@
 //! success disc ([`crate::planner`]); path ratio = travelled / optimal over successes; BARN
 //! score = success · OT / clip(AT, 2·OT, 8·OT) with OT = optimal / 0.15 m/s.
 
+pub mod barn;
+pub mod generate;
 mod lines;
 mod record;
 mod resume;
+pub mod suite;
 mod summary;
 
 use std::panic::AssertUnwindSafe;
@@ -27,10 +30,10 @@ pub use record::{Failure, Record, Status};
 pub use resume::{ResumeError, recorded};
 pub use summary::{MergeError, Summary, SummaryRow, check_complete, wilson_interval};
 
+use crate::bench::suite::{Suite, SuiteWorld};
 use crate::planner::{self, Plan, PlanError, PlannerConfig};
 use crate::robot::MAX_WHEEL_SPEED;
 use crate::sim::{Plugin, SimConfig, Simulation};
-use crate::suite::{Suite, SuiteWorld};
 
 /// Which share of the episodes this process runs: every `count`-th from `index` on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -181,7 +184,7 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
             Err(e) => return Err(format!("unsolvable: {e}")),
         }
         if !world.reference_path.is_empty() {
-            record.reference_length_m = Some(crate::world::polyline_length(&world.reference_path));
+            record.reference_length_m = Some(crate::geometry::polyline_length(&world.reference_path));
         }
         if !world.movers.is_empty() && record.optimal_length_m.is_some() {
             record.optimal_note = Some("optimal path among the static obstacles (movers ignored)".into());

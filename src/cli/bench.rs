@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 
 use clap::Subcommand;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use neurofuzzy_nav::bench::suite::Suite;
 use neurofuzzy_nav::bench::{self, BenchConfig, Record, RecordLines, Shard, Status, Summary};
 use neurofuzzy_nav::controllers;
 use neurofuzzy_nav::planner::PlannerConfig;
 use neurofuzzy_nav::sim::{DriverPlugin, Plugin};
-use neurofuzzy_nav::suite::Suite;
 
 use super::CliResult;
 use super::episode::NavArgs;
@@ -42,7 +42,7 @@ enum Command {
 
 #[derive(clap::Args)]
 struct RunArgs {
-    /// Suites: directories of world files, world files, or suite manifests (`benches/suites/`).
+    /// Suites: directories of world files, world files, or suite manifests (`worlds/suites/`).
     #[arg(required = true, value_name = "SUITE")]
     suites: Vec<PathBuf>,
     /// Worker threads (default: one per core).
@@ -201,7 +201,8 @@ fn bench(args: RunArgs) -> CliResult {
     let mut records: Vec<Record> = done.iter().cloned().chain(new).collect();
     records.sort_by_key(|r| r.episode);
     for r in records.iter().filter(|r| r.status == Status::Error) {
-        eprintln!("nfnav bench: {}: {}", r.world_id, r.error.as_deref().unwrap_or("error"));
+        let place = r.world_file.as_deref().unwrap_or(&r.world_id);
+        eprintln!("nfnav bench: {place}: {}", r.error.as_deref().unwrap_or("error"));
     }
     print!("{}", Summary::of(&records));
     Ok(())
@@ -253,7 +254,8 @@ fn print_plan(
     for s in suites {
         for w in &s.worlds {
             if let Err(e) = &w.world {
-                eprintln!("nfnav bench: {}: {e} (this world's episodes would end in an error)", w.id);
+                let place = w.file.as_ref().map_or_else(|| w.id.clone(), |f| f.display().to_string());
+                eprintln!("nfnav bench: {place}: {e} (this world's episodes would end in an error)");
             }
         }
     }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use neurofuzzy_nav::generate::{self, Kind};
+use neurofuzzy_nav::bench::generate::{self, Kind};
 use neurofuzzy_nav::ron_file;
 use neurofuzzy_nav::ron_file::RonFile;
 

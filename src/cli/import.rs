@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use clap::Subcommand;
-use neurofuzzy_nav::barn;
+use neurofuzzy_nav::bench::barn;
+use neurofuzzy_nav::bench::suite::natural_cmp;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::suite::natural_cmp;
 
 use super::CliResult;
 

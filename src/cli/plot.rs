@@ -4,8 +4,9 @@
 
 use std::path::PathBuf;
 
+use neurofuzzy_nav::geometry::Point;
 use neurofuzzy_nav::sim::Recorder;
-use neurofuzzy_nav::world::{Point, World};
+use neurofuzzy_nav::world::World;
 use plotters::prelude::*;
 
 use super::CliResult;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::{Accelerations, Inputs};
-use crate::world::Point;
+use crate::geometry::Point;
 
 /// One control period of a demonstration.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -40,10 +40,9 @@ pub const MEMORY_D_C: Channel = Channel { name: "memory/d_c", label: "D_c", unit
 /// The robust navigator: the target's bearing as sensed (the controller gets the route's).
 pub const TARGET_BEARING_SENSED: Channel =
     Channel { name: "route/target_bearing", label: "target bearing", unit: "rad", color: RED };
-/// The robust navigator's stall escape: 0 none, 1 turning, 2 driving on.
+/// The robust navigator's stall escape, a mode ([`crate::nav::robust::Escaping`]).
 pub const ESCAPE: Channel = Channel { name: "route/escape", label: "escape", unit: "", color: PURPLE };
-/// Whether the robust navigator yields to an approaching echo (1), backs out of its way (2),
-/// backs on an arc away from a grazing echo (3), or none of these (0).
+/// How the robust navigator gives way, a mode ([`crate::nav::robust::GivingWay`]).
 pub const YIELDING: Channel = Channel { name: "route/yielding", label: "yielding", unit: "", color: ORANGE };
 
 /// The firing strength q_k of every rule, in rule-base order (an array).

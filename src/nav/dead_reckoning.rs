@@ -2,9 +2,9 @@
 //! +x), from the wheel speeds alone, as a real robot of the paper would have it. Where the
 //! target is in that frame follows from the target sensor's distance and bearing.
 
+use crate::geometry::{Point, wrap_angle};
 use crate::robot::WHEEL_BASE;
-use crate::robot::io::{Odometry, TargetReading};
-use crate::world::{Point, wrap_angle};
+use crate::robot::{Odometry, Sensors, TargetReading};
 
 /// A pose in the odometry frame.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -77,6 +77,34 @@ impl DeadReckoning {
     /// Where the target sensor's reading puts the target in the odometry frame.
     pub fn target(&self, reading: TargetReading) -> Point {
         self.pose.to_odom(Point::from_angle(reading.bearing) * reading.distance)
+    }
+}
+
+/// The pose by dead reckoning, updated every control period from the odometer (at the mean of
+/// the period's two readings), and where the target is in that frame: every navigator's one
+/// odometer.
+#[derive(Clone, Debug, Default)]
+pub struct Odometer {
+    reckoning: DeadReckoning,
+    last: Option<Odometry>,
+}
+
+impl Odometer {
+    /// Takes the period's readings; returns the pose and the target's position.
+    pub fn update(&mut self, s: &Sensors, dt: f64) -> (OdomPose, Point) {
+        if let Some(prev) = self.last.replace(s.odometry) {
+            let mean = Odometry {
+                left: 0.5 * (prev.left + s.odometry.left),
+                right: 0.5 * (prev.right + s.odometry.right),
+            };
+            self.reckoning.update(mean, dt);
+        }
+        (self.reckoning.pose(), self.reckoning.target(s.target))
+    }
+
+    /// The pose so far.
+    pub fn pose(&self) -> OdomPose {
+        self.reckoning.pose()
     }
 }
 

@@ -11,9 +11,9 @@
 //! drifts). Unknown cells count as free.
 
 use super::dead_reckoning::OdomPose;
+use crate::geometry::{Point, wrap_angle};
 use crate::planner::OccupancyGrid;
-use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, COUNT, MAX_RANGE, MIN_RANGE, RING_RADIUS};
-use crate::world::{Point, wrap_angle};
+use crate::robot::sonar::{self, CONE_DEG, COUNT, MAX_RANGE, MIN_RANGE};
 
 /// How the map keeps evidence.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -205,8 +205,8 @@ impl EchoMap {
         let half = (CONE_DEG / 2.0).to_radians();
         let tan2 = half.tan().powi(2);
         let c = self.config.cell;
-        for (a_deg, &d) in ANGLES_DEG.iter().zip(sonar) {
-            let cone = Cone::of(pose, a_deg.to_radians(), d, &self.config);
+        for (i, &d) in sonar.iter().enumerate() {
+            let cone = Cone::of(pose, i, d, &self.config);
             let (ux, uy) = (cone.axis.cos(), cone.axis.sin());
             // Squared radii bounding the echo's band and the carved part, widened by `SLACK`: a
             // cell clearly inside or outside is decided on squares and products alone; only
@@ -320,13 +320,13 @@ struct Cone {
 }
 
 impl Cone {
-    fn of(pose: OdomPose, angle: f64, d: f64, config: &EchoMapConfig) -> Self {
+    fn of(pose: OdomPose, sensor: usize, d: f64, config: &EchoMapConfig) -> Self {
         let c = config.cell;
         let echo = (MIN_RANGE..MAX_RANGE).contains(&d);
         let reach = if echo { d + c } else { config.carve_range.min(MAX_RANGE) };
         Cone {
-            origin: pose.to_odom(Point::from_angle(angle) * RING_RADIUS),
-            axis: pose.heading + angle,
+            origin: pose.to_odom(sonar::mount(sensor)),
+            axis: pose.heading + sonar::axis(sensor),
             range: d,
             echo,
             reach,

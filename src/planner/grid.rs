@@ -5,7 +5,7 @@ use std::cmp::Ordering as CmpOrdering;
 use std::collections::BinaryHeap;
 
 use super::{Plan, PlanError};
-use crate::world::Point;
+use crate::geometry::Point;
 
 /// Cells of a rectangle, each free or blocked (the obstacles already inflated by the robot).
 #[derive(Clone, Debug)]
@@ -234,7 +234,7 @@ impl OccupancyGrid {
                 });
             }
         }
-        let length = crate::world::polyline_length(&points);
+        let length = crate::geometry::polyline_length(&points);
         Plan { points, length, resolution: self.res }
     }
 }

@@ -13,9 +13,10 @@ mod grid;
 
 pub(crate) use grid::OccupancyGrid;
 
+use crate::geometry::Point;
 use crate::robot::ROBOT_RADIUS;
-use crate::world::geometry::{self, vector};
-use crate::world::{Motion, Point, World};
+use crate::world::shapes::{self, vector};
+use crate::world::{Motion, World};
 
 /// How the planner discretises a world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,7 +59,7 @@ pub enum PlanError {
     NoPath,
     #[error("obstacle geometry: {0}")]
     /// An obstacle has no usable geometry.
-    Geometry(#[from] geometry::GeometryError),
+    Geometry(#[from] shapes::GeometryError),
 }
 
 /// The shortest path of the robot's disc from `world`'s start into its success disc.
@@ -78,7 +79,7 @@ fn inflated_obstacles(
     let parts: Vec<_> = world
         .obstacles
         .iter()
-        .map(geometry::convex_parts)
+        .map(shapes::convex_parts)
         .collect::<Result<Vec<_>, _>>()?
         .into_iter()
         .flatten()

@@ -12,10 +12,10 @@ use super::{
     FLUSH_EVERY, RerunError, TIMELINE, WHEEL_LEFT_CMD, WHEEL_LEFT_MEASURED, WHEEL_RIGHT_CMD,
     WHEEL_RIGHT_MEASURED, robot_color, target_color,
 };
+use crate::geometry::Point;
 use crate::nav::channels::RULE_STRENGTHS;
 use crate::robot::ROBOT_RADIUS;
 use crate::sim::{ControlContext, Outcome, Plugin, Simulation};
-use crate::world::Point;
 
 /// The logging plugin. Attach it after the controller so it sees this period's command and
 /// telemetry. Logging errors are kept (the first one) rather than stopping the simulation.

@@ -68,10 +68,31 @@ pub struct RobotContext<'a> {
     pub stop: &'a mut bool,
 }
 
+/// What the robot's datasheet says, known before the first period: the sonars' stated errors
+/// and the control period. A driver sizes what depends on them (windows, noise margins) from it
+/// in [`Driver::on_start`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Datasheet {
+    /// The sonars' stated errors (σ, miss and short-reading rates); all zero for exact sensors.
+    pub sonar_noise: SonarNoise,
+    /// The control period, s.
+    pub control_period: f64,
+}
+
+impl Default for Datasheet {
+    /// Exact sensors, the paper's 0.1 s control period.
+    fn default() -> Self {
+        Datasheet { sonar_noise: SonarNoise::default(), control_period: 0.1 }
+    }
+}
+
 /// A controller of the robot: it commands the wheels every control period from what the robot
 /// has, and says what it did (for a run's summary). Every controller `nfnav --controller` can
 /// choose is one.
 pub trait Driver {
+    /// Once, before the first period (a driver that is never started assumes
+    /// [`Datasheet::default`]: exact sensors, 0.1 s).
+    fn on_start(&mut self, _spec: &Datasheet) {}
     /// Every control period.
     fn on_control(&mut self, ctx: &mut RobotContext<'_>);
     /// Lines for a run's summary (e.g. the time spent in each memory state).
@@ -81,6 +102,9 @@ pub trait Driver {
 }
 
 impl<D: Driver + ?Sized> Driver for &mut D {
+    fn on_start(&mut self, spec: &Datasheet) {
+        (**self).on_start(spec)
+    }
     fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
         (**self).on_control(ctx)
     }
@@ -90,6 +114,9 @@ impl<D: Driver + ?Sized> Driver for &mut D {
 }
 
 impl<D: Driver + ?Sized> Driver for Box<D> {
+    fn on_start(&mut self, spec: &Datasheet) {
+        (**self).on_start(spec)
+    }
     fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
         (**self).on_control(ctx)
     }

@@ -2,7 +2,7 @@
 //! simulator: each control period nine sonar readings (and their three groups), the target
 //! sensor and the odometer in; wheel-speed commands out.
 
-use super::sonar::{FRONT_GROUP, LEFT_GROUP, RIGHT_GROUP};
+use super::sonar::{FRONT_GROUP, LEFT_GROUP, RIGHT_GROUP, Readings};
 
 /// Target wheel speeds, m/s (positive = forward). The drive clamps them to ±0.15 m/s.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -39,7 +39,7 @@ pub struct SonarGroups {
 
 impl SonarGroups {
     /// Reduces nine sonar readings (index 0 = −80°, rightmost) to the three groups.
-    pub fn from_readings(r: &[f64; 9]) -> Self {
+    pub fn from_readings(r: &Readings) -> Self {
         let min = |g: [usize; 3]| g.iter().map(|&i| r[i]).fold(f64::INFINITY, f64::min);
         SonarGroups { left: min(LEFT_GROUP), front: min(FRONT_GROUP), right: min(RIGHT_GROUP) }
     }
@@ -75,7 +75,7 @@ impl Odometry {
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Sensors {
     /// Sonar distances, m, index 0 at −80° (right) to index 8 at +80° (left).
-    pub sonar: [f64; 9],
+    pub sonar: Readings,
     /// The three groups of the nine readings.
     pub groups: SonarGroups,
     /// The target sensor.

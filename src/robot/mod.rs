@@ -3,10 +3,10 @@
 //! robot has ([`RobotContext`]), so the navigation algorithms build without the simulator.
 
 mod driver;
-pub mod io;
+mod io;
 pub mod noise;
 
-pub use driver::{Driver, RobotContext};
+pub use driver::{Datasheet, Driver, RobotContext};
 pub use io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 
 /// Plate diameter 0.25 m.
@@ -41,6 +41,26 @@ pub mod sonar {
     pub const FRONT_GROUP: [usize; 3] = [3, 4, 5];
     /// The left group's sensors.
     pub const LEFT_GROUP: [usize; 3] = [6, 7, 8];
+
+    use crate::geometry::Point;
+
+    /// One sweep of the ring: a reading per sensor, m, in [`ANGLES_DEG`]'s order.
+    pub type Readings = [f64; COUNT];
+
+    /// Sensor `i`'s axis from the heading, rad.
+    pub fn axis(i: usize) -> f64 {
+        ANGLES_DEG[i].to_radians()
+    }
+
+    /// Where sensor `i` sits, robot frame, m.
+    pub fn mount(i: usize) -> Point {
+        Point::from_angle(axis(i)) * RING_RADIUS
+    }
+
+    /// Where sensor `i`'s echo at `range` m lies on its cone's axis, robot frame, m.
+    pub fn echo(i: usize, range: f64) -> Point {
+        mount(i) + Point::from_angle(axis(i)) * range
+    }
 }
 
 /// Physical parameters of the simulated robot. The paper gives the geometry; mass, torque and grip

@@ -241,7 +241,7 @@ impl RonFile for NoiseModel {
     fn check_parsed(&self, text: &str) -> Result<(), (usize, usize, String)> {
         self.validate().map_err(|e| {
             // The parser checks every other value itself; what is left is in a fault.
-            let (line, column) = crate::world::locate::locate(text, "faults", e.fault);
+            let (line, column) = crate::ron_file::locate::locate(text, "faults", e.fault);
             (line, column, e.to_string())
         })
     }

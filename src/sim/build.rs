@@ -7,15 +7,15 @@ use super::contacts::{EventLog, NearPairs};
 use super::drive::Drive;
 use super::metrics::MetricsRecorder;
 use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET, sonar};
-use crate::robot::io::{Sensors, WheelCommand};
 use crate::robot::noise::{self, NoiseError};
 use crate::robot::{ROBOT_RADIUS, RobotSpec};
+use crate::robot::{Sensors, WheelCommand};
 use crate::telemetry::Telemetry;
-use crate::world::geometry::{self, GeometryError, vector};
+use crate::world::shapes::{self, GeometryError, vector};
 use crate::world::{Obstacle, World};
 
 /// What the sonars see and the robot bumps into, tagged with the world element it belongs to.
-fn solid(part: geometry::ConvexPart, tag: u128) -> ColliderBuilder {
+fn solid(part: shapes::ConvexPart, tag: u128) -> ColliderBuilder {
     ColliderBuilder::new(part.shape)
         .position(part.pose)
         .collision_groups(InteractionGroups::new(OBSTACLES, ROBOT, InteractionTestMode::And))
@@ -27,7 +27,7 @@ fn solid(part: geometry::ConvexPart, tag: u128) -> ColliderBuilder {
 fn add_obstacles(physics: &mut PhysicsWorld, obstacles: &[Obstacle]) -> Result<(), GeometryError> {
     for (i, o) in obstacles.iter().enumerate() {
         let body = physics.insert_body(RigidBodyBuilder::fixed());
-        for part in geometry::convex_parts(o)? {
+        for part in shapes::convex_parts(o)? {
             physics.insert_collider(solid(part, TAG_OBSTACLE | i as u128), Some(body));
         }
     }
@@ -46,7 +46,7 @@ fn add_movers(physics: &mut PhysicsWorld, world: &World) -> Result<Vec<RigidBody
             let body = physics.insert_body(
                 RigidBodyBuilder::kinematic_position_based().translation(start).soft_ccd_prediction(0.5),
             );
-            for part in geometry::convex_parts(&m.shape)? {
+            for part in shapes::convex_parts(&m.shape)? {
                 physics.insert_collider(solid(part, TAG_MOVER | i as u128), Some(body));
             }
             Ok(body)
@@ -79,7 +79,7 @@ fn add_robot(
     let chassis = physics.insert_body(
         RigidBodyBuilder::dynamic()
             .translation(vector(world.robot.position))
-            .rotation(crate::world::physics_angle(world.robot.heading_deg.to_radians()) as Real)
+            .rotation(crate::geometry::physics_angle(world.robot.heading_deg.to_radians()) as Real)
             .can_sleep(false)
             .ccd_enabled(true),
     );

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::world::Point;
+use crate::geometry::Point;
 
 /// What the robot touched.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -210,7 +210,7 @@ impl MetricsRecorder {
         let window_turn_rad = poses
             .windows(2)
             .filter(|w| w[1].1.is_finite())
-            .map(|w| crate::world::wrap_angle(w[1].1 - w[0].1).abs())
+            .map(|w| crate::geometry::wrap_angle(w[1].1 - w[0].1).abs())
             .sum();
         Outcome {
             window_path_m,

@@ -2,7 +2,8 @@
 //! file, advanced with a fixed physics step, with plugins that run every control period.
 //!
 //! ```no_run
-//! use neurofuzzy_nav::sim::{ControlContext, SimConfig, Simulation, WheelCommand};
+//! use neurofuzzy_nav::robot::WheelCommand;
+//! use neurofuzzy_nav::sim::{ControlContext, SimConfig, Simulation};
 //! use neurofuzzy_nav::ron_file::RonFile;
 //! use neurofuzzy_nav::world::World;
 //! let world = World::load("worlds/u_trap.ron".as_ref())?;
@@ -24,20 +25,20 @@ mod recorder;
 mod sensing;
 pub(crate) mod sonar;
 mod step;
+pub mod trajectory;
 
 use rapier2d::prelude::*;
 
-pub use crate::telemetry::{Channel, Telemetry};
 pub use metrics::{Contact, ContactWith, Outcome};
 pub use plugin::{ControlContext, DriverPlugin, Plugin};
 pub use recorder::{Recorder, Snapshot};
-// The robot's inputs and outputs, which plugins read and write.
-pub use crate::robot::io::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
 
+use crate::geometry::Point;
 use crate::robot::noise::NoiseModel;
-use crate::robot::{RobotSpec, WHEEL_BASE};
-use crate::world::geometry::GeometryError;
-use crate::world::{Point, World};
+use crate::robot::{Odometry, RobotSpec, Sensors, WHEEL_BASE, WheelCommand};
+use crate::telemetry::Telemetry;
+use crate::world::World;
+use crate::world::shapes::GeometryError;
 use contacts::{EventLog, NearPairs};
 use drive::Drive;
 use metrics::MetricsRecorder;

@@ -8,9 +8,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use crate::robot::io::{Odometry, Sensors, SonarGroups};
 use crate::robot::noise::{FaultKind, NoiseModel};
 use crate::robot::sonar::{COUNT, MAX_RANGE, MIN_RANGE};
+use crate::robot::{Odometry, Sensors, SonarGroups};
 
 /// A noise model with its generator and what it holds between periods.
 #[derive(Clone, Debug)]
@@ -103,7 +103,7 @@ impl SensorNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::io::TargetReading;
+    use crate::robot::TargetReading;
     use crate::robot::noise::SonarFault;
 
     fn at(distance: f64) -> Sensors {

@@ -5,7 +5,7 @@
 
 use super::Simulation;
 use super::metrics::Outcome;
-use crate::robot::{Driver, RobotContext, WheelCommand};
+use crate::robot::{Datasheet, Driver, RobotContext, WheelCommand};
 use crate::telemetry::Telemetry;
 
 /// What a plugin sees and may change in a control period.
@@ -55,6 +55,12 @@ impl ControlContext<'_> {
 pub struct DriverPlugin<D>(pub D);
 
 impl<D: Driver> Plugin for DriverPlugin<D> {
+    fn on_start(&mut self, sim: &Simulation) {
+        self.0.on_start(&Datasheet {
+            sonar_noise: sim.sensor_model().sonar.clone(),
+            control_period: sim.control_dt(),
+        });
+    }
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
         self.0.on_control(&mut ctx.robot_view());
     }

@@ -4,10 +4,12 @@
 use std::fmt::Write;
 
 use super::plugin::{ControlContext, Plugin};
-use super::{Odometry, RobotState, Simulation};
+use super::{RobotState, Simulation};
+use crate::geometry::Point;
+use crate::robot::Odometry;
 use crate::robot::WheelCommand;
+use crate::robot::sonar::Readings;
 use crate::telemetry::Channel;
-use crate::world::Point;
 
 /// The episode in one control period.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,7 +25,7 @@ pub struct Snapshot {
     /// The odometer's reading.
     pub odometry: Odometry,
     /// The nine sonar readings, m.
-    pub sonar: [f64; 9],
+    pub sonar: Readings,
     /// Every scalar the controller published this period.
     pub telemetry: Vec<(&'static Channel, f64)>,
 }
@@ -54,23 +56,25 @@ impl Recorder {
         self.snapshots.iter().map(|s| s.robot.position).collect()
     }
 
-    /// The robot's pose each control period (for [`crate::trajectory`]'s measures).
-    pub fn poses(&self) -> Vec<crate::trajectory::RobotPose> {
+    /// The robot's pose each control period (for [`crate::sim::trajectory`]'s measures).
+    pub fn poses(&self) -> Vec<crate::sim::trajectory::RobotPose> {
         self.snapshots
             .iter()
-            .map(|s| crate::trajectory::RobotPose { position: s.robot.position, heading: s.robot.heading })
+            .map(|s| crate::sim::trajectory::RobotPose {
+                position: s.robot.position,
+                heading: s.robot.heading,
+            })
             .collect()
     }
 
     /// Points where the sonars saw an obstacle (reading below the maximum range), world frame.
     pub fn echo_points(&self) -> Vec<Point> {
-        use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS};
+        use crate::robot::sonar::{self, MAX_RANGE};
         let mut out = Vec::new();
         for s in &self.snapshots {
             for (i, &d) in s.sonar.iter().enumerate() {
                 if d < MAX_RANGE {
-                    let a = s.robot.heading + ANGLES_DEG[i].to_radians();
-                    out.push(s.robot.position + Point::from_angle(a) * (RING_RADIUS + d));
+                    out.push(s.robot.position + sonar::echo(i, d).rotated(s.robot.heading));
                 }
             }
         }

@@ -5,9 +5,9 @@ use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::prelude::*;
 
 use super::{OBSTACLES, ROBOT, Simulation, sonar};
+use crate::geometry::wrap_angle;
 use crate::robot::ROBOT_RADIUS;
-use crate::robot::io::{Sensors, SonarGroups, TargetReading};
-use crate::world::wrap_angle;
+use crate::robot::{Sensors, SonarGroups, TargetReading};
 
 impl Simulation {
     fn sonar_filter(&self) -> QueryFilter<'_> {

@@ -6,7 +6,7 @@ use rapier2d::prelude::*;
 use super::plugin::{ControlContext, Plugin};
 use super::{Outcome, Simulation};
 use crate::world::Motion;
-use crate::world::geometry::vector;
+use crate::world::shapes::vector;
 
 impl Simulation {
     fn time_limit(&self) -> f64 {

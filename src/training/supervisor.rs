@@ -3,10 +3,12 @@
 //! and the accelerations that reproduce the supervisor's wheel commands (the desired `ŷ`).
 
 use crate::fuzzy::Inputs;
+use crate::geometry::{Point, wrap_angle};
 use crate::learn::{Dataset, TrainingSample};
+use crate::robot::WheelCommand;
 use crate::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use crate::sim::{ControlContext, Outcome, Plugin, SimConfig, SimError, Simulation, WheelCommand};
-use crate::world::{Point, World, wrap_angle};
+use crate::sim::{ControlContext, Outcome, Plugin, SimConfig, SimError, Simulation};
+use crate::world::World;
 
 use crate::nav::{WheelSpeedModel, publish_io, raw_inputs};
 

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Deserializer};
 
-use super::Point;
+use crate::geometry::Point;
 use crate::ron_file::{Finite, Positive};
 
 pub fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {

@@ -23,20 +23,17 @@
 //! ```
 
 mod checked;
-pub(crate) mod geometry;
-pub(crate) mod locate;
 mod motion;
-mod point;
+pub(crate) mod shapes;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
-pub use geometry::GeometryError;
 pub use motion::{Motion, Repeat};
-pub use point::{Point, polyline_length};
-pub(crate) use point::{physics_angle, wrap_angle};
+pub use shapes::GeometryError;
 pub use validate::{Place, WorldError};
 
+use crate::geometry::Point;
 use crate::ron_file::RonFile;
 use checked::{at_least_three, at_least_two, finite, positive, positive_pair};
 

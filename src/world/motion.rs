@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Point;
 use super::checked::{at_least_two, finite, positive};
+use crate::geometry::Point;
 
 /// What a path does at its end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]

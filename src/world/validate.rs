@@ -2,9 +2,11 @@
 //! which no parser saw), and what the parser cannot check (geometry, the robot and the target
 //! clear of obstacles).
 
-use super::geometry::{self, ConvexPart, GeometryError};
-use super::{Motion, Obstacle, Point, World, locate};
+use super::shapes::{self, ConvexPart, GeometryError};
+use super::{Motion, Obstacle, World};
+use crate::geometry::Point;
 use crate::robot::ROBOT_RADIUS;
+use crate::ron_file::locate;
 use crate::ron_file::{Finite, Positive};
 
 /// Where in a world a value is.
@@ -241,7 +243,7 @@ pub(super) fn validate(world: &World) -> Result<(), WorldError> {
         .iter()
         .enumerate()
         .map(|(index, o)| {
-            geometry::convex_parts(o).map(|p| (p, o)).map_err(|source| WorldError::BadObstacle {
+            shapes::convex_parts(o).map(|p| (p, o)).map_err(|source| WorldError::BadObstacle {
                 index,
                 kind: o.kind(),
                 source,
@@ -250,24 +252,24 @@ pub(super) fn validate(world: &World) -> Result<(), WorldError> {
         .collect::<Result<_, _>>()?;
     let start = world.robot.position;
     for (index, (p, o)) in parts.iter().enumerate() {
-        let distance = geometry::distance_to(p, Default::default(), start);
+        let distance = shapes::distance_to(p, Default::default(), start);
         if distance < ROBOT_RADIUS {
             return Err(WorldError::RobotInsideObstacle { index, kind: o.kind(), at: start, distance });
         }
     }
     for (index, m) in world.movers.iter().enumerate() {
-        let p = geometry::convex_parts(&m.shape).map_err(|source| WorldError::BadMover {
+        let p = shapes::convex_parts(&m.shape).map_err(|source| WorldError::BadMover {
             index,
             kind: m.shape.kind(),
             source,
         })?;
-        if geometry::distance_to(&p, m.motion.position(0.0), start) < ROBOT_RADIUS {
+        if shapes::distance_to(&p, m.motion.position(0.0), start) < ROBOT_RADIUS {
             return Err(WorldError::RobotInsideMover { index, kind: m.shape.kind() });
         }
     }
     for at in world.target.trace(0.05) {
         for (index, (p, o)) in parts.iter().enumerate() {
-            if geometry::distance_to(p, Default::default(), at) == 0.0 {
+            if shapes::distance_to(p, Default::default(), at) == 0.0 {
                 return Err(WorldError::TargetInsideObstacle { index, kind: o.kind(), at });
             }
         }

@@ -17,6 +17,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::GivingWay;
+use super::pipeline::{Period, Strategy};
+use crate::robot::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, COUNT, MAX_RANGE};
 
 /// Settings of the approach strategy.
@@ -180,6 +183,37 @@ impl Approach {
     /// Whether the last update saw an echo closing in (rather than only holding the yield).
     pub fn seen(&self) -> bool {
         self.seen
+    }
+}
+
+impl Strategy for Approach {
+    fn name(&self) -> &'static str {
+        "approach"
+    }
+    fn perceive(&mut self, p: &mut Period<'_>) {
+        p.approaching = self.update(&p.sensors.sonar, p.speed(), p.turn_rate(), p.dt, p.now);
+        p.mover_seen = self.seen();
+    }
+    fn report(&self, out: &mut Vec<(&'static str, String)>) {
+        out.push(("periods yielded", self.yields.to_string()));
+    }
+}
+
+/// Yielding to what [`Approach`] sees closing in: stop, but keep turning as the command asks.
+/// The weakest take-over, last in the list.
+pub struct Yield;
+
+impl Strategy for Yield {
+    fn name(&self) -> &'static str {
+        "yield"
+    }
+    fn take_over(&mut self, p: &mut Period<'_>, command: WheelCommand) -> Option<WheelCommand> {
+        if !p.approaching {
+            return None;
+        }
+        p.giving_way = GivingWay::Yield;
+        let mean = 0.5 * (command.left + command.right);
+        Some(WheelCommand { left: command.left - mean, right: command.right - mean })
     }
 }
 

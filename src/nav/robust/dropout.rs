@@ -16,8 +16,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::robot::io::{Sensors, SonarGroups};
+use super::pipeline::Strategy;
 use crate::robot::sonar::{COUNT, MAX_RANGE};
+use crate::robot::{Sensors, SonarGroups};
 
 /// Settings of the dropout bridge.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -92,6 +93,23 @@ impl Dropout {
         }
         out.groups = SonarGroups::from_readings(&out.sonar);
         out
+    }
+}
+
+impl Strategy for Dropout {
+    fn name(&self) -> &'static str {
+        "dropout"
+    }
+    fn sense(&mut self, sensors: &mut Sensors) {
+        *sensors = self.bridge(sensors);
+    }
+    fn report(&self, out: &mut Vec<(&'static str, String)>) {
+        if self.periods > 0 {
+            out.push((
+                "missed echoes bridged",
+                format!("{} (held up to {} periods)", self.bridged, self.periods),
+            ));
+        }
     }
 }
 

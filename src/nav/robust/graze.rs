@@ -33,12 +33,14 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
+use super::GivingWay;
+use super::pipeline::{Period, Strategy};
+use crate::geometry::{Point, wrap_angle};
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
 use crate::robot::ROBOT_RADIUS;
-use crate::robot::io::WheelCommand;
+use crate::robot::WheelCommand;
 use crate::robot::sonar::{ANGLES_DEG, COUNT};
-use crate::world::{Point, wrap_angle};
 
 /// Points on the rim of the disc ahead that must be known free (22.5° apart: 5 cm on the rim,
 /// the echo map's cell).
@@ -234,6 +236,22 @@ impl Graze {
             self.arcs += 1;
         }
         Some(WheelCommand::from_motion(-c.speed, self.turn))
+    }
+}
+
+impl Strategy for Graze {
+    fn name(&self) -> &'static str {
+        "graze"
+    }
+    fn take_over(&mut self, p: &mut Period<'_>, _command: WheelCommand) -> Option<WheelCommand> {
+        let trail = &*p.trail;
+        let arc =
+            self.update(&p.sensors.sonar, p.pose, p.dt, p.now, p.map(), |q, tol| trail.passes_near(q, tol))?;
+        p.giving_way = GivingWay::Graze;
+        Some(arc)
+    }
+    fn report(&self, out: &mut Vec<(&'static str, String)>) {
+        out.push(("graze arcs", self.arcs.to_string()));
     }
 }
 

@@ -15,12 +15,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::pipeline::{Period, Strategy};
+use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
-use crate::robot::io::WheelCommand;
-use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, COUNT, MAX_RANGE, RING_RADIUS};
+use crate::robot::WheelCommand;
+use crate::robot::sonar::{self, CONE_DEG, COUNT, MAX_RANGE};
 use crate::robot::{MAX_WHEEL_SPEED, ROBOT_RADIUS};
-use crate::world::Point;
 
 /// Settings of the guard.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -50,12 +51,11 @@ pub fn corridor_clearance(sonar: &[f64; COUNT], margin: f64, look: f64) -> f64 {
     let half = (CONE_DEG / 2.0).to_radians();
     let width = ROBOT_RADIUS + margin;
     let mut clear = look;
-    for (a, &d) in ANGLES_DEG.iter().zip(sonar) {
+    for (i, &d) in sonar.iter().enumerate() {
         if d >= MAX_RANGE {
             continue;
         }
-        let axis = a.to_radians();
-        let origin = Point::from_angle(axis) * RING_RADIUS;
+        let (axis, origin) = (sonar::axis(i), sonar::mount(i));
         for k in 0..=8 {
             let p = origin + Point::from_angle(axis - half + 2.0 * half * k as f64 / 8.0) * d;
             if p.y.abs() < width && p.x > 0.0 {
@@ -75,10 +75,10 @@ pub const LOOK_AHEAD: f64 = 1.0;
 /// cone's reading.
 fn shown_free(sonar: &[f64; COUNT], p: Point) -> bool {
     let half = (CONE_DEG / 2.0).to_radians();
-    ANGLES_DEG.iter().zip(sonar).any(|(a, &d)| {
-        let axis = a.to_radians();
-        let v = p - Point::from_angle(axis) * RING_RADIUS;
-        v.norm() < d - 0.02 && crate::world::wrap_angle(v.angle() - axis).abs() <= half
+    sonar.iter().enumerate().any(|(i, &d)| {
+        let axis = sonar::axis(i);
+        let v = p - sonar::mount(i);
+        v.norm() < d - 0.02 && crate::geometry::wrap_angle(v.angle() - axis).abs() <= half
     })
 }
 
@@ -141,6 +141,18 @@ pub fn cap(command: WheelCommand, clear: f64, c: &GuardConfig) -> WheelCommand {
     let cap = MAX_WHEEL_SPEED * ((clear - c.stop) / (c.slow - c.stop)).clamp(0.0, 1.0);
     let mean = mean.min(cap).max(-c.max_reverse);
     WheelCommand { left: mean - half_diff, right: mean + half_diff }
+}
+
+/// The guard as a strategy: it caps whatever command was proposed.
+pub struct Guard(pub GuardConfig);
+
+impl Strategy for Guard {
+    fn name(&self) -> &'static str {
+        "guard"
+    }
+    fn constrain(&mut self, p: &mut Period<'_>, command: WheelCommand) -> WheelCommand {
+        cap(command, p.clearance().ahead(self.0.near), &self.0)
+    }
 }
 
 #[cfg(test)]

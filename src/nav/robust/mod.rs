@@ -20,12 +20,14 @@
 //! - the paper's state memory, off by default (the route takes its place).
 //!
 //! It uses only what the paper's robot has: the nine sonars, the target's distance and
-//! bearing, and the wheel odometry.
+//! bearing, and the wheel odometry. Each strategy is a [`Strategy`] in one ordered list
+//! ([`strategies`], [`pipeline`]); which one wins is the list's order, read top to bottom.
 
 pub mod approach;
 pub mod dropout;
 pub mod graze;
 pub mod guard;
+pub mod pipeline;
 pub mod pursuit;
 pub mod retreat;
 pub mod route;
@@ -33,26 +35,24 @@ pub mod stall;
 
 use serde::{Deserialize, Serialize};
 
-use self::approach::{Approach, ApproachConfig};
+use self::approach::{Approach, ApproachConfig, Yield};
 use self::dropout::{Dropout, DropoutConfig};
 use self::graze::{Graze, GrazeConfig};
-use self::guard::GuardConfig;
-use self::pursuit::PursuitConfig;
-use self::retreat::{Retreat, RetreatConfig};
+use self::guard::{Guard, GuardConfig};
+pub use self::pipeline::{Period, Strategy};
+use self::pursuit::{Pursuit, PursuitConfig};
+use self::retreat::{Retreat, RetreatConfig, Trail};
 use self::route::{Route, RouteConfig};
 use self::stall::{Escape, Stall, StallConfig};
 use super::channels;
-use super::dead_reckoning::DeadReckoning;
+use super::dead_reckoning::{OdomPose, Odometer};
 use super::echo_map::{EchoMap, EchoMapConfig};
 use super::memory::{MemoryConfig, StateMemory};
 use super::navigator::{publish_io, raw_inputs};
 use super::wheel_model::WheelSpeedModel;
 use crate::fuzzy::{Controller, Inputs};
-use crate::robot::io::{Odometry, WheelCommand};
-use crate::robot::{Driver, MAX_WHEEL_SPEED, RobotContext, WHEEL_BASE};
-
-/// Wheel speed of the escape's turn on the spot, m/s.
-const ESCAPE_TURN_SPEED: f64 = 0.05;
+use crate::robot::{Datasheet, Driver, MAX_WHEEL_SPEED, RobotContext};
+use crate::telemetry::Mode;
 
 /// The robust navigator's settings: the paper's controller and wheel model, and each strategy
 /// (`None` switches it off).
@@ -67,15 +67,16 @@ pub struct RobustConfig {
     pub map: EchoMapConfig,
     /// The way through the echo map.
     pub route: Option<RouteConfig>,
-    /// Driving along the route by pure pursuit.
+    /// Driving along the route by pure pursuit (needs `route`).
     pub pursuit: Option<PursuitConfig>,
     /// Leaving stalls.
     pub stall: Option<StallConfig>,
     /// Yielding to approaching echoes.
     pub approach: Option<ApproachConfig>,
-    /// Backing out of a mover's way (needs `approach`).
+    /// Backing out of a mover's way (needs `approach`, whose sightings it answers).
     pub retreat: Option<RetreatConfig>,
-    /// Backing away on an arc from a mover grazing the still robot (needs `retreat`'s trail).
+    /// Backing away on an arc from a mover grazing the still robot (needs `retreat`, whose
+    /// trail vouches for the way back).
     pub graze: Option<GrazeConfig>,
     /// The paper's state memory (when there is no route).
     pub memory: Option<MemoryConfig>,
@@ -104,12 +105,54 @@ impl Default for RobustConfig {
     }
 }
 
+/// Strategies that need another to do anything: (the strategy, the one it needs, why).
+/// Switching off the one needed switches these off too.
+pub const NEEDS: [(&str, &str, &str); 3] = [
+    ("pursuit", "route", "it drives along the route's way"),
+    ("retreat", "approach", "it backs away from what the approach sees closing in"),
+    ("graze", "retreat", "it backs along the trail the retreat keeps"),
+];
+
+/// Settings whose strategies do not fit together.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the robust navigator's `{strategy}` needs `{needs}` ({why}): switch `{needs}` on or `{strategy}` off"
+)]
+pub struct ConfigError {
+    /// The strategy switched on.
+    pub strategy: &'static str,
+    /// The strategy it needs, switched off.
+    pub needs: &'static str,
+    /// What it needs it for.
+    pub why: &'static str,
+}
+
 impl RobustConfig {
     /// The strategies by name, as the ablation switches them off.
     pub const STRATEGIES: [&'static str; 10] =
         ["route", "narrow", "pursuit", "stall", "approach", "retreat", "graze", "guard", "dropout", "memory"];
 
-    /// These settings with one strategy switched off (or on, for `memory`).
+    fn is_on(&self, strategy: &str) -> bool {
+        match strategy {
+            "route" => self.route.is_some(),
+            "pursuit" => self.pursuit.is_some(),
+            "approach" => self.approach.is_some(),
+            "retreat" => self.retreat.is_some(),
+            "graze" => self.graze.is_some(),
+            _ => unreachable!("NEEDS names only these"),
+        }
+    }
+
+    /// Whether every strategy switched on has what it needs ([`NEEDS`]).
+    pub fn check(&self) -> Result<(), ConfigError> {
+        match NEEDS.iter().find(|(s, needs, _)| self.is_on(s) && !self.is_on(needs)) {
+            Some(&(strategy, needs, why)) => Err(ConfigError { strategy, needs, why }),
+            None => Ok(()),
+        }
+    }
+
+    /// These settings with one strategy switched off (or on, for `memory`), and with it every
+    /// strategy that needs it ([`NEEDS`]).
     pub fn without(mut self, strategy: &str) -> Option<Self> {
         match strategy {
             "route" => self.route = None,
@@ -128,50 +171,130 @@ impl RobustConfig {
             "memory" => self.memory = self.memory.is_none().then(MemoryConfig::default),
             _ => return None,
         }
+        for (dependent, needs, _) in NEEDS {
+            if needs == strategy {
+                self = self.without(dependent)?;
+            }
+        }
         Some(self)
     }
 }
 
-/// The robust navigator plugin.
+/// How the robot gives way this period (the `route/yielding` channel).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GivingWay {
+    /// It does not.
+    None,
+    /// Stops for an echo closing in, still turning (`approach`).
+    Yield,
+    /// Backs straight out of a mover's way along its trail (`retreat`).
+    Retreat,
+    /// Backs on an arc away from a mover grazing it (`graze`).
+    Graze,
+}
+
+impl Mode for GivingWay {
+    const STATES: &'static [Self] =
+        &[GivingWay::None, GivingWay::Yield, GivingWay::Retreat, GivingWay::Graze];
+    fn name(self) -> &'static str {
+        match self {
+            GivingWay::None => "none",
+            GivingWay::Yield => "yield",
+            GivingWay::Retreat => "retreat",
+            GivingWay::Graze => "graze",
+        }
+    }
+}
+
+/// The stall escape's phase this period (the `route/escape` channel).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Escaping {
+    /// None: the controller or pursuit drives.
+    None,
+    /// Turning on the spot.
+    Turning,
+    /// Driving straight on.
+    DrivingOn,
+}
+
+impl Escaping {
+    fn of(escape: Escape) -> Self {
+        match escape {
+            Escape::None => Escaping::None,
+            Escape::Turn(_) => Escaping::Turning,
+            Escape::Forward(_) => Escaping::DrivingOn,
+        }
+    }
+}
+
+impl Mode for Escaping {
+    const STATES: &'static [Self] = &[Escaping::None, Escaping::Turning, Escaping::DrivingOn];
+    fn name(self) -> &'static str {
+        match self {
+            Escaping::None => "none",
+            Escaping::Turning => "turning",
+            Escaping::DrivingOn => "driving on",
+        }
+    }
+}
+
+/// The strategies `config` switches on, sized for the robot `spec` describes, in their order
+/// of priority: the one list of the robust navigator.
+pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strategy>> {
+    let (sonar, dt) = (&spec.sonar_noise, spec.control_period);
+    let c = config;
+    let list: [Option<Box<dyn Strategy>>; 10] = [
+        // sense
+        c.dropout.map(|d| {
+            let p = d.missed_echo_probability.unwrap_or(sonar.missed_echo_probability);
+            Box::new(Dropout::new(d.periods(p))) as _
+        }),
+        // perceive
+        c.route.map(|r| Box::new(Route::new(r)) as _),
+        c.memory.map(|m| Box::new(StateMemory::new(m)) as _),
+        c.approach.map(|a| {
+            Box::new(Approach::with_window(a, a.window_for(sonar.sigma_m, sonar.range_fraction, dt))) as _
+        }),
+        // propose
+        c.stall.map(|s| Box::new(Stall::new(s)) as _),
+        c.pursuit.map(|p| Box::new(Pursuit(p)) as _),
+        // constrain
+        c.guard.map(|g| Box::new(Guard(g)) as _),
+        // take over
+        c.retreat.map(|r| Box::new(Retreat::new(r)) as _),
+        c.graze.map(|g| Box::new(Graze::new(g, sonar.sigma_m, sonar.range_fraction)) as _),
+        // (approach's yield comes last: it is the weakest take-over)
+        c.approach.map(|_| Box::new(Yield) as _),
+    ];
+    list.into_iter().flatten().collect()
+}
+
+/// The robust navigator: the paper's controller, the odometer and echo map every strategy
+/// reads, and the strategies in their order.
 pub struct RobustNavigator {
     controller: Controller,
     config: RobustConfig,
-    odometry: DeadReckoning,
+    odometer: Odometer,
     map: EchoMap,
-    route: Option<Route>,
-    stall: Option<Stall>,
-    approach: Option<Approach>,
-    retreat: Option<Retreat>,
-    /// Built at the first period, from the sonar's stated range noise.
-    graze: Option<Graze>,
-    memory: Option<StateMemory>,
-    /// Built at the first period, from the sensors' stated missed-echo rate.
-    dropout: Option<Dropout>,
-    /// Whether the sensors' stated model has been taken in (at the first period).
-    sensors_known: bool,
+    trail: Trail,
+    strategies: Vec<Box<dyn Strategy>>,
     strengths: Vec<f64>,
-    last_odometry: Option<Odometry>,
 }
 
 impl RobustNavigator {
-    /// A navigator driving with `controller` (the paper's, eq 20 and all 48 rules, by default).
-    pub fn new(controller: Controller, config: RobustConfig) -> Self {
-        RobustNavigator {
+    /// A navigator driving with `controller` (the paper's, eq 20 and all 48 rules, by default),
+    /// its strategies sized for exact sensors at 0.1 s until [`Driver::on_start`] says otherwise.
+    pub fn new(controller: Controller, config: RobustConfig) -> Result<Self, ConfigError> {
+        config.check()?;
+        Ok(RobustNavigator {
             strengths: vec![0.0; controller.rules().len()],
             controller,
-            odometry: DeadReckoning::new(),
+            odometer: Odometer::default(),
             map: EchoMap::new(config.map),
-            route: config.route.map(Route::new),
-            stall: config.stall.map(Stall::new),
-            approach: None,
-            retreat: config.retreat.map(Retreat::new),
-            graze: None,
-            memory: config.memory.map(StateMemory::new),
-            dropout: None,
-            sensors_known: false,
-            last_odometry: None,
+            trail: Trail::default(),
+            strategies: strategies(&config, &Datasheet::default()),
             config,
-        }
+        })
     }
 
     /// The settings.
@@ -180,8 +303,8 @@ impl RobustNavigator {
     }
 
     /// The pose by dead reckoning.
-    pub fn pose(&self) -> super::dead_reckoning::OdomPose {
-        self.odometry.pose()
+    pub fn pose(&self) -> OdomPose {
+        self.odometer.pose()
     }
 
     /// The echo map so far.
@@ -189,38 +312,15 @@ impl RobustNavigator {
         &self.map
     }
 
-    /// The route's planned way (odometry frame), if the route strategy is on.
-    pub fn route_path(&self) -> &[crate::world::Point] {
-        self.route.as_ref().map_or(&[], |r| r.path())
+    /// The strategies in their order (their names: [`Strategy::name`]).
+    pub fn strategies(&self) -> impl Iterator<Item = &dyn Strategy> {
+        self.strategies.iter().map(|s| s.as_ref())
     }
 
     /// What each strategy did: route plans and plans without a way, stalls, periods yielded.
     pub fn report(&self) -> Vec<(&'static str, String)> {
         let mut out = Vec::new();
-        if let Some(r) = &self.route {
-            out.push((
-                "route plans",
-                format!("{} ({} without a way, {} narrow)", r.plans, r.failures, r.narrow),
-            ));
-        }
-        if let Some(s) = &self.stall {
-            out.push(("stalls left", s.stalls.to_string()));
-        }
-        if let Some(a) = &self.approach {
-            out.push(("periods yielded", a.yields.to_string()));
-        }
-        if let Some(r) = &self.retreat {
-            out.push(("retreats", r.retreats.to_string()));
-        }
-        if let Some(g) = &self.graze {
-            out.push(("graze arcs", g.arcs.to_string()));
-        }
-        if let Some(d) = self.dropout.as_ref().filter(|d| d.periods() > 0) {
-            out.push((
-                "missed echoes bridged",
-                format!("{} (held up to {} periods)", d.bridged, d.periods()),
-            ));
-        }
+        self.strategies.iter().for_each(|s| s.report(&mut out));
         out
     }
 }
@@ -230,122 +330,136 @@ impl Driver for RobustNavigator {
         RobustNavigator::report(self)
     }
 
-    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
-        if !self.sensors_known {
-            // What the sensors' datasheet says (their stated error model), never their errors.
-            let (sonar, dt) = (ctx.sonar_noise, ctx.control_period);
-            self.approach = self
-                .config
-                .approach
-                .map(|c| Approach::with_window(c, c.window_for(sonar.sigma_m, sonar.range_fraction, dt)));
-            self.graze = self.config.graze.map(|c| Graze::new(c, sonar.sigma_m, sonar.range_fraction));
-            self.dropout = self.config.dropout.map(|c| {
-                Dropout::new(c.periods(c.missed_echo_probability.unwrap_or(sonar.missed_echo_probability)))
-            });
-            self.sensors_known = true;
-        }
-        let s = match &mut self.dropout {
-            Some(d) => d.bridge(ctx.sensors),
-            None => *ctx.sensors,
-        };
-        let (dt, now) = (ctx.control_period, ctx.time);
-        // Dead reckoning over the period just ended, at the mean of its two wheel readings.
-        if let Some(prev) = self.last_odometry.replace(s.odometry) {
-            let mean = Odometry {
-                left: 0.5 * (prev.left + s.odometry.left),
-                right: 0.5 * (prev.right + s.odometry.right),
-            };
-            self.odometry.update(mean, dt);
-        }
-        let pose = self.odometry.pose();
-        self.map.update(pose, &s.sonar, now);
-        let target = self.odometry.target(s.target);
+    fn on_start(&mut self, spec: &Datasheet) {
+        // What the sensors' datasheet says (their stated error model), never their errors.
+        self.strategies = strategies(&self.config, spec);
+    }
 
-        let route_goal = self.route.as_mut().and_then(|r| r.subgoal(&mut self.map, pose, target, now));
-        let route_bearing = route_goal.map(|goal| pose.bearing_to(goal));
-        let bearing = match (route_bearing, &mut self.memory) {
-            (Some(b), _) => b,
-            (None, Some(m)) => m.update(s.groups, s.target).bearing,
-            (None, None) => s.target.bearing,
-        };
-        // The strip ahead, once for the stall and the guard (with the guard's margins, its
-        // defaults when it is off); measured again only if the stall marks the map. Both go by
-        // the same figure, what the guard lets the robot drive: the sweep's within `near`, the
-        // map's beyond (not the nearer of the two: the sweep looks only `near` out, so the
-        // escape's "open" and "clear" would never be met).
+    fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
+        let mut sensors = *ctx.sensors;
+        for s in &mut self.strategies {
+            s.sense(&mut sensors);
+        }
+        let (dt, now) = (ctx.control_period, ctx.time);
+        let (pose, target) = self.odometer.update(&sensors, dt);
+        self.map.update(pose, &sensors.sonar, now);
+        // The strip ahead, for the stall and the guard: the guard's margins, its defaults when it is off.
         let strip = self.config.guard.unwrap_or_default();
-        let mut clearance = (self.stall.is_some() || self.config.guard.is_some())
-            .then(|| guard::Clearance::of(&s.sonar, &self.map, pose, &strip));
-        let escape = match (&mut self.stall, clearance) {
-            (Some(stall), Some(ahead)) => {
-                let (escape, mark) = stall.update(pose, bearing, ahead.ahead(strip.near), now);
-                if let Some(spot) = mark {
-                    self.map.mark_obstacle(spot, 0.12);
-                    clearance = Some(guard::Clearance::of(&s.sonar, &self.map, pose, &strip));
-                }
-                escape
-            }
-            _ => Escape::None,
-        };
-        let inputs = Inputs { target_bearing: bearing, ..raw_inputs(&s) };
+        let mut p = Period::new(sensors, pose, target, now, dt, &mut self.map, &mut self.trail, strip);
+        for s in &mut self.strategies {
+            s.perceive(&mut p);
+        }
+        let inputs = Inputs { target_bearing: p.bearing, ..raw_inputs(&p.sensors) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
-        let mut command = match (escape, route_goal, &self.config.pursuit) {
-            (Escape::None, Some(goal), Some(p)) => pursuit::command(pose.to_local(goal), p),
-            (Escape::None, ..) => self.config.wheel_model.command(
+        let proposed = self.strategies.iter_mut().find_map(|s| s.propose(&mut p));
+        let mut command = proposed.unwrap_or_else(|| {
+            self.config.wheel_model.command(
                 accel,
                 *ctx.command,
-                s.odometry,
+                p.sensors.odometry,
                 dt,
                 self.config.min_wheel_speed,
-            ),
-            (Escape::Turn(side), ..) => {
-                WheelCommand { left: -side * ESCAPE_TURN_SPEED, right: side * ESCAPE_TURN_SPEED }
-            }
-            (Escape::Forward(v), ..) => WheelCommand { left: v, right: v },
-        };
-        if let (Some(g), Some(clear)) = (&self.config.guard, clearance) {
-            command = guard::cap(command, clear.ahead(g.near), g);
+            )
+        });
+        for s in &mut self.strategies {
+            command = s.constrain(&mut p, command);
         }
-        let turn_rate = (s.odometry.right - s.odometry.left) / WHEEL_BASE;
-        let yielding = self
-            .approach
-            .as_mut()
-            .is_some_and(|a| a.update(&s.sonar, s.odometry.speed(), turn_rate, dt, now));
-        let seen = self.approach.as_ref().is_some_and(Approach::seen);
-        let retreat = self.retreat.as_mut().and_then(|r| r.update(pose, s.odometry.speed(), seen, now));
-        let arc = match (&mut self.graze, &self.retreat) {
-            (Some(g), Some(r)) if retreat.is_none() => {
-                g.update(&s.sonar, pose, dt, now, &self.map, |p, tol| r.passes_near(p, tol))
-            }
-            _ => None,
-        };
-        if let Some(v) = retreat {
-            // Straight back along the trail: the sonars do not look behind, the trail vouches.
-            command = WheelCommand { left: -v, right: -v };
-        } else if let Some(arc) = arc {
-            command = arc;
-        } else if yielding {
-            // Stop, but keep turning as the controller asks.
-            let mean = 0.5 * (command.left + command.right);
-            (command.left, command.right) = (command.left - mean, command.right - mean);
+        if let Some(taken) = self.strategies.iter_mut().find_map(|s| s.take_over(&mut p, command)) {
+            command = taken;
         }
         *ctx.command = command;
 
         let t = &mut *ctx.telemetry;
         publish_io(t, &inputs, &accel);
-        t.set(&channels::TARGET_BEARING_SENSED, s.target.bearing);
-        let giving_way = match (retreat, arc) {
-            (Some(_), _) => 2.0,
-            (None, Some(_)) => 3.0,
-            (None, None) => yielding as u8 as f64,
-        };
-        t.set(&channels::YIELDING, giving_way);
-        let escaping = match escape {
-            Escape::None => 0.0,
-            Escape::Turn(_) => 1.0,
-            Escape::Forward(_) => 2.0,
-        };
-        t.set(&channels::ESCAPE, escaping);
+        t.set(&channels::TARGET_BEARING_SENSED, p.sensors.target.bearing);
+        t.set_mode(&channels::YIELDING, p.giving_way);
+        t.set_mode(&channels::ESCAPE, Escaping::of(p.escape));
         t.set_array(&channels::RULE_STRENGTHS, &self.strengths);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::noise::SonarNoise;
+    use crate::robot::sonar::MAX_RANGE;
+    use crate::robot::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
+    use crate::telemetry::Telemetry;
+
+    fn names(n: &RobustNavigator) -> Vec<&'static str> {
+        n.strategies().map(|s| s.name()).collect()
+    }
+
+    #[test]
+    fn the_list_reads_in_the_order_of_the_phases_and_priorities() {
+        let n = RobustNavigator::new(Controller::default(), RobustConfig::default()).unwrap();
+        assert_eq!(
+            names(&n),
+            ["dropout", "route", "approach", "stall", "pursuit", "guard", "retreat", "graze", "yield"]
+        );
+        let with_memory = RobustConfig::default().without("memory").unwrap();
+        let n = RobustNavigator::new(Controller::default(), with_memory).unwrap();
+        assert_eq!(names(&n)[..3], ["dropout", "route", "memory"]);
+    }
+
+    #[test]
+    fn a_strategy_without_what_it_needs_is_refused_and_without_switches_off_what_needs_it() {
+        let c = RobustConfig { approach: None, ..RobustConfig::default() };
+        let e = RobustNavigator::new(Controller::default(), c).err().expect("refused");
+        assert_eq!((e.strategy, e.needs), ("retreat", "approach"));
+        assert_eq!(
+            e.to_string(),
+            "the robust navigator's `retreat` needs `approach` (it backs away from what the approach sees \
+             closing in): switch `approach` on or `retreat` off"
+        );
+        let c = RobustConfig { retreat: None, ..RobustConfig::default() };
+        assert_eq!(c.check().unwrap_err().strategy, "graze");
+        let c = RobustConfig { route: None, ..RobustConfig::default() };
+        assert_eq!(c.check().unwrap_err().strategy, "pursuit");
+        // Switching off what another needs switches that off too, down the chain.
+        let c = RobustConfig::default().without("approach").unwrap();
+        assert!(c.approach.is_none() && c.retreat.is_none() && c.graze.is_none() && c.guard.is_some());
+        let c = RobustConfig::default().without("retreat").unwrap();
+        assert!(c.approach.is_some() && c.retreat.is_none() && c.graze.is_none());
+        let c = RobustConfig::default().without("route").unwrap();
+        assert!(c.route.is_none() && c.pursuit.is_none() && c.stall.is_some());
+        for s in RobustConfig::STRATEGIES {
+            RobustConfig::default()
+                .without(s)
+                .unwrap()
+                .check()
+                .unwrap_or_else(|e| panic!("without {s}: {e}"));
+        }
+        assert!(RobustConfig::default().without("nothing").is_none());
+    }
+
+    #[test]
+    fn a_period_from_hand_made_readings_publishes_its_modes() {
+        let mut n = RobustNavigator::new(Controller::default(), RobustConfig::default()).unwrap();
+        n.on_start(&Datasheet::default());
+        let mut sonar = [MAX_RANGE; 9];
+        sonar[3..6].fill(0.3);
+        let sensors = Sensors {
+            sonar,
+            groups: SonarGroups::from_readings(&sonar),
+            target: TargetReading { distance: 3.0, bearing: 0.0 },
+            odometry: Odometry::default(),
+        };
+        let (mut telemetry, mut stop, mut command) = (Telemetry::default(), false, WheelCommand::default());
+        n.on_control(&mut RobotContext {
+            sensors: &sensors,
+            sonar_noise: &SonarNoise::default(),
+            time: 0.0,
+            control_period: 0.1,
+            command: &mut command,
+            telemetry: &mut telemetry,
+            stop: &mut stop,
+        });
+        assert_eq!(telemetry.mode(&channels::ESCAPE), Some(Escaping::None));
+        assert_eq!(telemetry.mode(&channels::YIELDING), Some(GivingWay::None));
+        assert!(
+            n.map().obstacles_near(crate::geometry::Point::new(0.4, 0.0), 0.1).next().is_some(),
+            "the echo is on the map"
+        );
     }
 }

@@ -11,9 +11,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::pipeline::{Period, Strategy};
+use crate::geometry::Point;
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::robot::io::WheelCommand;
-use crate::world::Point;
+use crate::robot::WheelCommand;
 
 /// Settings of pursuit.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,6 +44,19 @@ pub fn command(goal: Point, c: &PursuitConfig) -> WheelCommand {
     }
     let v = c.speed.min(MAX_WHEEL_SPEED) * alpha.cos();
     WheelCommand::from_motion(v, v * 2.0 * alpha.sin() / l)
+}
+
+/// Pure pursuit along the route, as a strategy: it proposes whenever the route has a point to
+/// steer for.
+pub struct Pursuit(pub PursuitConfig);
+
+impl Strategy for Pursuit {
+    fn name(&self) -> &'static str {
+        "pursuit"
+    }
+    fn propose(&mut self, p: &mut Period<'_>) -> Option<WheelCommand> {
+        p.route_goal.map(|goal| command(p.pose.to_local(goal), &self.0))
+    }
 }
 
 #[cfg(test)]

@@ -15,8 +15,11 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
+use super::GivingWay;
+use super::pipeline::{Period, Strategy};
+use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
-use crate::world::Point;
+use crate::robot::WheelCommand;
 
 /// Settings of the retreat strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -55,12 +58,34 @@ impl Default for RetreatConfig {
 /// Trail points are kept this far apart, m.
 const TRAIL_STEP: f64 = 0.02;
 
+/// The positions the robot has just driven, newest last, `TRAIL_STEP` apart: ground its own
+/// disc has swept free of static obstacles. Kept by the retreat, read by the graze.
+#[derive(Clone, Debug, Default)]
+pub struct Trail {
+    points: VecDeque<Point>,
+}
+
+impl Trail {
+    /// Adds `here` if it is a step from the newest point, keeping at least `length` m.
+    fn extend(&mut self, here: Point, length: f64) {
+        if self.points.back().is_none_or(|q| q.distance(here) >= TRAIL_STEP) {
+            self.points.push_back(here);
+            while self.points.len() as f64 * TRAIL_STEP > length {
+                self.points.pop_front();
+            }
+        }
+    }
+
+    /// Whether the trail driven passes within `tolerance` m of `p`.
+    pub fn passes_near(&self, p: Point, tolerance: f64) -> bool {
+        self.points.iter().any(|q| q.distance(p) <= tolerance)
+    }
+}
+
 /// The retreat's state.
 #[derive(Clone, Debug)]
 pub struct Retreat {
     config: RetreatConfig,
-    /// The robot's past positions, newest last, `TRAIL_STEP` apart.
-    trail: VecDeque<Point>,
     /// Backing up until this time, s.
     until: f64,
     /// Where the current retreat began.
@@ -70,33 +95,28 @@ pub struct Retreat {
 }
 
 impl Retreat {
-    /// A retreat with no trail yet.
+    /// A retreat that has not begun.
     pub fn new(config: RetreatConfig) -> Self {
-        Retreat { config, trail: VecDeque::new(), until: f64::NEG_INFINITY, from: None, retreats: 0 }
+        Retreat { config, until: f64::NEG_INFINITY, from: None, retreats: 0 }
     }
 
-    /// Whether the trail vouches for `p`: some trail point within the tolerance.
-    fn on_trail(&self, p: Point) -> bool {
-        self.passes_near(p, self.config.tolerance)
-    }
-
-    /// Whether the trail driven passes within `tolerance` m of `p`.
-    pub fn passes_near(&self, p: Point, tolerance: f64) -> bool {
-        self.trail.iter().any(|q| q.distance(p) <= tolerance)
-    }
-
-    /// Takes the period's pose and speed (m/s) and whether the approach was seen this period;
-    /// returns the backing-up speed (m/s, positive) to drive at, if the robot should retreat.
-    pub fn update(&mut self, pose: OdomPose, speed: f64, approach_seen: bool, now: f64) -> Option<f64> {
+    /// Takes the period's pose and speed (m/s) and whether the approach was seen this period,
+    /// and extends `trail`; returns the backing-up speed (m/s, positive) to drive at, if the
+    /// robot should retreat.
+    pub fn update(
+        &mut self,
+        pose: OdomPose,
+        speed: f64,
+        approach_seen: bool,
+        now: f64,
+        trail: &mut Trail,
+    ) -> Option<f64> {
         let c = self.config;
         let here = pose.position;
         let backing = now < self.until;
         // The trail grows only while driving forward: backing up retraces it.
-        if !backing && self.trail.back().is_none_or(|q| q.distance(here) >= TRAIL_STEP) {
-            self.trail.push_back(here);
-            while self.trail.len() as f64 * TRAIL_STEP > c.trail_length {
-                self.trail.pop_front();
-            }
+        if !backing {
+            trail.extend(here, c.trail_length);
         }
         if approach_seen && (backing || speed.abs() < c.standing) {
             if !backing {
@@ -111,12 +131,27 @@ impl Retreat {
         }
         let far = self.from.is_some_and(|f| f.distance(here) >= c.max_distance);
         let behind = pose.to_odom(Point::new(-c.check, 0.0));
-        if far || !self.on_trail(behind) {
+        if far || !trail.passes_near(behind, c.tolerance) {
             self.until = f64::NEG_INFINITY;
             self.from = None;
             return None;
         }
         Some(c.speed)
+    }
+}
+
+impl Strategy for Retreat {
+    fn name(&self) -> &'static str {
+        "retreat"
+    }
+    fn take_over(&mut self, p: &mut Period<'_>, _command: WheelCommand) -> Option<WheelCommand> {
+        let v = self.update(p.pose, p.speed(), p.mover_seen, p.now, p.trail)?;
+        p.giving_way = GivingWay::Retreat;
+        // Straight back along the trail: the sonars do not look behind, the trail vouches.
+        Some(WheelCommand { left: -v, right: -v })
+    }
+    fn report(&self, out: &mut Vec<(&'static str, String)>) {
+        out.push(("retreats", self.retreats.to_string()));
     }
 }
 
@@ -131,22 +166,30 @@ mod tests {
     #[test]
     fn a_standing_robot_backs_up_along_its_trail_while_the_approach_lasts() {
         let c = RetreatConfig::default();
-        let mut r = Retreat::new(c);
+        let (mut r, mut trail) = (Retreat::new(c), Trail::default());
         // Drive 3.5 m along +x at 0.1 m/s: no approach, no retreat.
         for k in 0..350 {
-            assert_eq!(r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64), None);
+            assert_eq!(r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64, &mut trail), None);
         }
         // Seen while still driving: the stop is the approach's business, not a retreat.
-        assert_eq!(r.update(at(3.5), 0.1, true, 35.0), None);
+        assert_eq!(r.update(at(3.5), 0.1, true, 35.0, &mut trail), None);
         // Seen again while standing: back up, and keep on for the hold after the last sighting.
-        assert_eq!(r.update(at(3.5), 0.0, true, 35.1), Some(c.speed));
+        assert_eq!(r.update(at(3.5), 0.0, true, 35.1, &mut trail), Some(c.speed));
         assert_eq!(r.retreats, 1);
-        assert_eq!(r.update(at(3.49), -0.1, false, 35.1 + c.hold - 0.1), Some(c.speed), "within the hold");
-        assert_eq!(r.update(at(3.48), -0.1, false, 35.1 + c.hold + 0.1), None, "the hold is over");
+        assert_eq!(
+            r.update(at(3.49), -0.1, false, 35.1 + c.hold - 0.1, &mut trail),
+            Some(c.speed),
+            "within the hold"
+        );
+        assert_eq!(
+            r.update(at(3.48), -0.1, false, 35.1 + c.hold + 0.1, &mut trail),
+            None,
+            "the hold is over"
+        );
         // The longest retreat ends it, however long the approach lasts.
         let (mut x, mut t) = (3.48, 40.0);
-        assert_eq!(r.update(at(x), 0.0, true, t), Some(c.speed));
-        while r.update(at(x), -0.1, true, t).is_some() {
+        assert_eq!(r.update(at(x), 0.0, true, t, &mut trail), Some(c.speed));
+        while r.update(at(x), -0.1, true, t, &mut trail).is_some() {
             x -= 0.01;
             t += 0.1;
             assert!(x > 0.0, "never stopped");
@@ -157,19 +200,19 @@ mod tests {
 
     #[test]
     fn no_retreat_where_the_robot_has_not_been() {
-        let mut r = Retreat::new(RetreatConfig::default());
+        let (mut r, mut trail) = (Retreat::new(RetreatConfig::default()), Trail::default());
         // Just started: nothing behind is vouched for.
-        assert_eq!(r.update(at(0.0), 0.0, true, 0.0), None);
+        assert_eq!(r.update(at(0.0), 0.0, true, 0.0, &mut trail), None);
         // Turned half round after driving: what lies behind now is the way ahead, never driven.
         for k in 0..50 {
-            r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64);
+            r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64, &mut trail);
         }
         let turned = OdomPose { position: Point::new(0.5, 0.0), heading: std::f64::consts::PI };
-        assert_eq!(r.update(turned, 0.0, true, 6.0), None);
-        assert_eq!(r.update(at(0.5), 0.0, true, 6.1), Some(0.1), "facing the way it came from");
+        assert_eq!(r.update(turned, 0.0, true, 6.0, &mut trail), None);
+        assert_eq!(r.update(at(0.5), 0.0, true, 6.1, &mut trail), Some(0.1), "facing the way it came from");
         // Backing up to the trail's first point: beyond it nothing is vouched for.
         let mut x = 0.5;
-        while r.update(at(x), -0.1, true, 6.2 + (0.5 - x)).is_some() {
+        while r.update(at(x), -0.1, true, 6.2 + (0.5 - x), &mut trail).is_some() {
             x -= 0.01;
         }
         // The trail begins at 0: the point 0.1 m behind stays within 4 cm of it down to 0.06.

@@ -21,10 +21,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::pipeline::{Period, Strategy};
+use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
 use crate::robot::ROBOT_RADIUS;
-use crate::world::Point;
 
 /// Settings of the route strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -237,12 +238,31 @@ impl Route {
     }
 }
 
+impl Strategy for Route {
+    fn name(&self) -> &'static str {
+        "route"
+    }
+    fn perceive(&mut self, p: &mut Period<'_>) {
+        let (pose, target, now) = (p.pose, p.target, p.now);
+        p.route_goal = self.subgoal(p.map_mut(), pose, target, now);
+        if let Some(goal) = p.route_goal {
+            p.bearing = pose.bearing_to(goal);
+        }
+    }
+    fn report(&self, out: &mut Vec<(&'static str, String)>) {
+        out.push((
+            "route plans",
+            format!("{} ({} without a way, {} narrow)", self.plans, self.failures, self.narrow),
+        ));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::polyline_length;
     use crate::nav::echo_map::EchoMapConfig;
     use crate::robot::sonar::{COUNT, MAX_RANGE};
-    use crate::world::polyline_length;
 
     #[test]
     fn the_route_goes_round_an_echo_and_replans_when_one_lands_on_it() {

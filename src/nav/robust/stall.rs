@@ -18,8 +18,10 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
+use super::pipeline::{Period, Strategy};
+use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
-use crate::world::Point;
+use crate::robot::WheelCommand;
 
 /// Settings of the stall strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,6 +65,9 @@ impl Default for StallConfig {
         }
     }
 }
+
+/// Wheel speed of the escape's turn on the spot, m/s.
+const ESCAPE_TURN_SPEED: f64 = 0.05;
 
 /// What the stall strategy asks for this period.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -154,6 +159,30 @@ impl Stall {
                 (Escape::None, None)
             }
         }
+    }
+}
+
+impl Strategy for Stall {
+    fn name(&self) -> &'static str {
+        "stall"
+    }
+    fn propose(&mut self, p: &mut Period<'_>) -> Option<WheelCommand> {
+        let ahead = p.clearance().ahead(p.strip().near);
+        let (escape, mark) = self.update(p.pose, p.bearing, ahead, p.now);
+        if let Some(spot) = mark {
+            p.map_mut().mark_obstacle(spot, 0.12);
+        }
+        p.escape = escape;
+        match escape {
+            Escape::None => None,
+            Escape::Turn(side) => {
+                Some(WheelCommand { left: -side * ESCAPE_TURN_SPEED, right: side * ESCAPE_TURN_SPEED })
+            }
+            Escape::Forward(v) => Some(WheelCommand { left: v, right: v }),
+        }
+    }
+    fn report(&self, out: &mut Vec<(&'static str, String)>) {
+        out.push(("stalls left", self.stalls.to_string()));
     }
 }
 

@@ -1,5 +1,5 @@
-//! Finding where in a world file a field or a list element is written, so errors found after
-//! parsing (a robot inside an obstacle…) can still name a line and column.
+//! Finding where in a RON file (a world, a noise profile) a field or a list element is written, so
+//! errors found after parsing (a robot inside an obstacle…) can still name a line and column.
 
 /// A significant character of RON text: comments dropped, each string collapsed to one `"`.
 struct Tok {

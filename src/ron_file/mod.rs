@@ -2,6 +2,8 @@
 //! the file, the line and the column, and checked number types that let the parser itself report
 //! where a value is wrong.
 
+pub(crate) mod locate;
+
 use std::fmt;
 use std::path::{Path, PathBuf};
 

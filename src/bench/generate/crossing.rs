@@ -6,7 +6,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{Count, GenerateError, Span};
-use crate::world::{Motion, Mover, Obstacle, Point, Repeat, World};
+use crate::geometry::Point;
+use crate::world::{Motion, Mover, Obstacle, Repeat, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

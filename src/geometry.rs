@@ -1,5 +1,6 @@
 //! Points and vectors of the plane, and the small geometry everything shares: segment
-//! projection, polyline length, angle wrapping.
+//! projection, polyline length, angle wrapping. Pure: the fuzzy core's learning, the robot, the
+//! navigators and the worlds all build on it, and it on nothing of theirs.
 
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -123,14 +124,14 @@ pub fn polyline_length(points: &[Point]) -> f64 {
     points.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
-/// An angle wrapped into (−π, π].
 /// An angle for single-precision physics: unchanged within one turn either way, wrapped beyond
 /// (a huge heading would round to infinity in f32 and rotate by NaN).
 pub(crate) fn physics_angle(a: f64) -> f64 {
     if a.abs() <= std::f64::consts::TAU { a } else { wrap_angle(a) }
 }
 
-pub(crate) fn wrap_angle(a: f64) -> f64 {
+/// An angle wrapped into (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let w = (a + PI).rem_euclid(TAU) - PI;
     if w <= -PI { w + TAU } else { w }

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::generate::{self, Kind};
+use crate::bench::generate::{self, Kind};
 use crate::ron_file::{self, FileError, RonFile};
 use crate::world::World;
 
@@ -40,7 +40,10 @@ pub struct SuiteWorld {
     /// The world's file as found (a manifest's entries resolved against the manifest), or none
     /// for a generated world.
     pub file: Option<PathBuf>,
-    /// A name for reports: the file path, or the generated world's name.
+    /// The world's name for reports and for its episodes' seeds: the file's stem, or the
+    /// generated world's name; unique in the suite (a repeated name gets `~2`, `~3`…). It does
+    /// not depend on how the suite's path is written or where the command runs, so the same
+    /// world gets the same seeds wherever it is run from.
     pub id: String,
     /// The world, or why it could not be read or generated.
     pub world: Result<World, String>,
@@ -111,14 +114,25 @@ impl Suite {
     }
 }
 
-fn non_empty(suite: Suite, path: &Path) -> Result<Suite, SuiteError> {
-    if suite.worlds.is_empty() { Err(SuiteError::Empty(path.to_path_buf())) } else { Ok(suite) }
+fn non_empty(mut suite: Suite, path: &Path) -> Result<Suite, SuiteError> {
+    if suite.worlds.is_empty() {
+        return Err(SuiteError::Empty(path.to_path_buf()));
+    }
+    let mut seen = std::collections::HashMap::<String, u32>::new();
+    for w in &mut suite.worlds {
+        let n = seen.entry(w.id.clone()).or_default();
+        *n += 1;
+        if *n > 1 {
+            w.id = format!("{}~{n}", w.id);
+        }
+    }
+    Ok(suite)
 }
 
 fn file_world(path: &Path) -> SuiteWorld {
     SuiteWorld {
         file: Some(path.to_path_buf()),
-        id: path.display().to_string(),
+        id: path.file_stem().map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned()),
         world: World::load(path).map_err(|e| e.to_string()),
     }
 }
@@ -203,5 +217,23 @@ mod tests {
         assert_eq!(v, ["a.ron", "world_1.ron", "world_2.ron", "world_10.ron"]);
         assert_eq!(leading_identifier("// c\n /* x */ Suite(name: \"s\")"), "Suite");
         assert_eq!(leading_identifier("World(\n"), "World");
+    }
+
+    #[test]
+    fn a_worlds_id_is_its_name_however_its_path_is_written() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let direct = Suite::load(&root.join("worlds/u_trap.ron")).unwrap();
+        let roundabout = Suite::load(&root.join("worlds/suites/../noise/../u_trap.ron")).unwrap();
+        assert_eq!((direct.worlds[0].id.as_str(), roundabout.worlds[0].id.as_str()), ("u_trap", "u_trap"));
+        // The same name twice in one manifest: the second is told apart.
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("b")).unwrap();
+        let u_trap = std::fs::read_to_string(root.join("worlds/u_trap.ron")).unwrap();
+        std::fs::write(dir.path().join("w.ron"), &u_trap).unwrap();
+        std::fs::write(dir.path().join("b/w.ron"), &u_trap).unwrap();
+        let manifest = dir.path().join("s.ron");
+        std::fs::write(&manifest, r#"Suite(name: "s", worlds: [File("w.ron"), File("b/w.ron")])"#).unwrap();
+        let ids: Vec<String> = Suite::load(&manifest).unwrap().worlds.into_iter().map(|w| w.id).collect();
+        assert_eq!(ids, ["w", "w~2"]);
     }
 }

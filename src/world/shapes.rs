@@ -7,7 +7,8 @@
 
 use rapier2d::prelude::{Pose, Real, SharedShape, Vector};
 
-use super::{Obstacle, Point};
+use super::Obstacle;
+use crate::geometry::Point;
 
 /// One convex piece of an obstacle, posed in the obstacle's frame (world frame for static ones).
 #[derive(Clone)]
@@ -47,7 +48,7 @@ pub fn convex_parts(o: &Obstacle) -> Result<Vec<ConvexPart>, GeometryError> {
             }]
         }
         Obstacle::Rect { center, size, angle_deg } => vec![ConvexPart {
-            pose: Pose::new(vector(*center), super::physics_angle(angle_deg.to_radians()) as Real),
+            pose: Pose::new(vector(*center), crate::geometry::physics_angle(angle_deg.to_radians()) as Real),
             shape: SharedShape::cuboid((size.0 / 2.0) as Real, (size.1 / 2.0) as Real),
         }],
         Obstacle::Polygon { points } => polygon_parts(points)?,

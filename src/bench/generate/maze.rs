@@ -8,8 +8,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{Count, GenerateError};
+use crate::geometry::Point;
 use crate::robot::ROBOT_RADIUS;
-use crate::world::{Obstacle, Point, World};
+use crate::world::{Obstacle, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

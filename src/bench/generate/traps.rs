@@ -12,7 +12,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{Count, GenerateError, Span};
-use crate::world::{Obstacle, Point, World};
+use crate::geometry::Point;
+use crate::world::{Obstacle, World};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

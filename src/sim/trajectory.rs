@@ -1,6 +1,6 @@
 //! Measures on recorded trajectories: how smooth a path is, and how far apart two paths are.
 
-use crate::world::{Point, wrap_angle as wrap};
+use crate::geometry::{Point, wrap_angle as wrap};
 
 /// A pose sampled once per control period.
 #[derive(Clone, Copy, Debug, PartialEq)]

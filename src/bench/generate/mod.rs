@@ -26,9 +26,10 @@ pub use crossing::CrossingParams;
 pub use maze::MazeParams;
 pub use traps::TrapParams;
 
+use crate::geometry::Point;
 use crate::planner::{self, PlanError, PlannerConfig};
 use crate::robot::MAX_WHEEL_SPEED;
-use crate::world::{Point, World};
+use crate::world::World;
 
 /// A kind of generated world with its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -12,8 +12,9 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::geometry::Point;
 use crate::ron_file::FileError;
-use crate::world::{Motion, Obstacle, Point, RobotStart, World};
+use crate::world::{Motion, Obstacle, RobotStart, World};
 
 /// BARN's start, heading and goal (`run.py`).
 pub const START: Point = Point::new(-2.25, 3.0);

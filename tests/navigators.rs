@@ -6,13 +6,15 @@
 mod support;
 
 use neurofuzzy_nav::baselines::bug2::{Bug2, Bug2Config};
+use neurofuzzy_nav::bench::generate::{self, Kind};
 use neurofuzzy_nav::controllers::{self, Choice};
-use neurofuzzy_nav::generate::{self, Kind};
+use neurofuzzy_nav::geometry::Point;
+use neurofuzzy_nav::nav::robust::{Escaping, GivingWay};
 use neurofuzzy_nav::nav::{RobustConfig, channels};
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{ContactWith, DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
-use neurofuzzy_nav::world::{Point, World};
+use neurofuzzy_nav::world::World;
 
 use support::{repo, world, world_from};
 
@@ -121,7 +123,7 @@ fn bug2_gets_out_of_the_u_trap() {
 
 #[test]
 fn bug2_solves_a_maze_of_the_maze_suite() {
-    // World 16 of `benches/suites/maze.ron` (seed 1): the first Bug2 solves in the suite's run.
+    // World 16 of `worlds/suites/maze.ron` (seed 1): the first Bug2 solves in the suite's run.
     let maze = generate::generate(&Kind::default_named("maze").unwrap(), 1, 16).unwrap();
     assert_reached_safely("bug2", &maze);
 }
@@ -263,7 +265,7 @@ fn robust_leaves_the_u_trap_without_the_state_memory() {
 
 #[test]
 fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
-    // World 0 of `benches/suites/maze.ron` (seed 1): the robot stalls beside wall ends. Each
+    // World 0 of `worlds/suites/maze.ron` (seed 1): the robot stalls beside wall ends. Each
     // escape turns until the strip ahead is open, then drives on; measured on the simulated
     // robot, the drives must take it somewhere (before they could not start: the strip ahead
     // was measured only 0.1 m out, never the 0.3 m the escape waits for), and it must get out.
@@ -273,13 +275,14 @@ fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
     let (mut escapes, mut driven, mut was_escaping) = (0, 0.0, false);
     let mut last = sim.robot().position;
     while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
-        let escape = sim.telemetry().get(&channels::ESCAPE).unwrap_or(0.0);
+        let escape = sim.telemetry().mode(&channels::ESCAPE).unwrap_or(Escaping::None);
         let here = sim.robot().position;
-        if escape == 2.0 {
+        if escape == Escaping::DrivingOn {
             driven += here.distance(last);
         }
-        escapes += (escape != 0.0 && !was_escaping) as u32;
-        was_escaping = escape != 0.0;
+        let escaping = escape != Escaping::None;
+        escapes += (escaping && !was_escaping) as u32;
+        was_escaping = escaping;
         last = here;
     }
     let o = sim.outcome().unwrap();
@@ -291,8 +294,8 @@ fn the_stall_escape_drives_the_robot_away_from_where_it_stalled() {
 /// Drives crossing world `index` (seed 1) twice: without `strategy`, asserting a mover hits the
 /// robot; then with every strategy, asserting it arrives untouched. Returns how far the simulated
 /// robot moved backwards (against its heading) and how much it turned while the navigator said
-/// it gave way as `giving_way` (the `YIELDING` channel's value), m and rad.
-fn gives_way_where_it_was_hit_without(strategy: &str, index: u32, giving_way: f64) -> (f64, f64) {
+/// it gave way as `giving_way` (on the `YIELDING` channel), m and rad.
+fn gives_way_where_it_was_hit_without(strategy: &str, index: u32, giving_way: GivingWay) -> (f64, f64) {
     let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, index).unwrap();
     let without = Choice { without: vec![strategy.into()], ..Choice::named("robust") };
     let (o, _, _) = drive_with(without, &world);
@@ -306,7 +309,7 @@ fn gives_way_where_it_was_hit_without(strategy: &str, index: u32, giving_way: f6
     let (mut backed, mut turned, mut last) = (0.0, 0.0, sim.robot());
     while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
         let now = sim.robot();
-        if sim.telemetry().get(&channels::YIELDING) == Some(giving_way) {
+        if sim.telemetry().mode(&channels::YIELDING) == Some(giving_way) {
             backed -= (now.position - last.position).dot(Point::from_angle(last.heading));
             let d = now.heading - last.heading;
             turned += d.sin().atan2(d.cos()).abs();
@@ -320,32 +323,32 @@ fn gives_way_where_it_was_hit_without(strategy: &str, index: u32, giving_way: f6
 
 #[test]
 fn the_retreat_backs_the_robot_out_of_a_movers_way() {
-    // World 5 of `benches/suites/crossing.ron` (seed 1): a mover comes across the robot's way
+    // World 5 of `worlds/suites/crossing.ron` (seed 1): a mover comes across the robot's way
     // from the front right. Standing to let it pass (the approach strategy alone) parks the
     // robot in its path and it is hit; backing up along the trail lets it pass. Measured on the
     // simulated robot: while retreating, it moves backwards (against its heading).
-    let (backed, _) = gives_way_where_it_was_hit_without("retreat", 5, 2.0);
+    let (backed, _) = gives_way_where_it_was_hit_without("retreat", 5, GivingWay::Retreat);
     assert!(backed >= 0.3, "backed up {backed:.3} m in all");
 }
 
 #[test]
 fn the_graze_arc_takes_the_still_robot_out_of_a_passing_movers_way() {
-    // World 70 of `benches/suites/crossing.ron` (seed 1): the robot stands (the mover's echo
+    // World 70 of `worlds/suites/crossing.ron` (seed 1): the robot stands (the mover's echo
     // closes the guard's strip) while the mover passes alongside a few cm off, closing too slowly
     // for the approach strategy, and runs into it. Backing on an arc away from its side lets it
     // pass. Measured on the simulated robot: while arcing it moves backwards and turns.
-    let (backed, turned) = gives_way_where_it_was_hit_without("graze", 70, 3.0);
+    let (backed, turned) = gives_way_where_it_was_hit_without("graze", 70, GivingWay::Graze);
     assert!(backed >= 0.1 && turned >= 0.3, "backed up {backed:.3} m, turned {turned:.3} rad on arcs");
 }
 
 #[test]
 fn the_graze_arc_is_not_refused_for_the_passing_movers_own_echoes() {
-    // World 86 of `benches/suites/crossing.ron` (seed 1): when the mover closes in on the
+    // World 86 of `worlds/suites/crossing.ron` (seed 1): when the mover closes in on the
     // standing robot from the left, the echo map holds obstacle cells behind the robot on that
     // side (most likely the mover's own earlier echoes: the map keeps them until a cone sees
     // the cells free). Checking the arc's way against them refused it, and the mover hit the
     // robot (once; three times without `graze`); the check now leaves the echo's side out.
-    let (backed, turned) = gives_way_where_it_was_hit_without("graze", 86, 3.0);
+    let (backed, turned) = gives_way_where_it_was_hit_without("graze", 86, GivingWay::Graze);
     assert!(backed >= 0.1 && turned >= 0.3, "backed up {backed:.3} m, turned {turned:.3} rad on arcs");
 }
 
@@ -362,7 +365,7 @@ fn the_graze_arc_backs_only_into_space_known_free() {
     let mut sim = Simulation::new(&world, SimConfig::default()).unwrap();
     let (mut arcs, mut was_arcing) = (0, false);
     while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
-        let arcing = sim.telemetry().get(&channels::YIELDING) == Some(3.0);
+        let arcing = sim.telemetry().mode(&channels::YIELDING) == Some(GivingWay::Graze);
         arcs += (arcing && !was_arcing) as u32;
         was_arcing = arcing;
     }
