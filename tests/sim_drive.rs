@@ -4,7 +4,9 @@ mod support;
 
 use neurofuzzy_nav::robot::WheelCommand;
 use neurofuzzy_nav::robot::{MAX_WHEEL_SPEED, WHEEL_BASE};
-use neurofuzzy_nav::sim::{ControlContext, DriverPlugin, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{
+    ControlContext, DriverPlugin, HitCategory, Plugin, RobotMotion, SimConfig, Simulation,
+};
 use neurofuzzy_nav::world::World;
 
 fn open_world(extra: &str) -> World {
@@ -261,4 +263,34 @@ fn a_negative_wheel_axes_tolerance_is_refused() {
         let err = Simulation::new(&world, config).err().expect("refused");
         assert!(err.to_string().contains("wheel axes' tolerance"), "{err}");
     }
+}
+
+/// A mover driven into the standing robot: from behind it is an unseen hit, from ahead (slower
+/// than the robot's top speed) a hit while standing; and a standing robot's commands never
+/// change or reverse. Measured on the simulated world.
+#[test]
+fn a_movers_hit_is_described_from_the_simulated_world() {
+    let hit_from = |from_x: f64, speed: f64| {
+        let text = format!(
+            "World(name: \"hit\", robot: (position: (0.0, 0.0), heading_deg: 0.0), target: Fixed((100.0, 100.0)), \
+             movers: [(shape: Circle(center: (0.0, 0.0), radius: 0.25), motion: Path(points: [({from_x}, 0.0), (0.0, 0.0)], speed: {speed}))], \
+             time_limit: 120.0)"
+        );
+        let world = support::world_from(&text);
+        let mut sim =
+            Simulation::new(&world, SimConfig { stop_at_contact: true, ..SimConfig::default() }).unwrap();
+        let mut stand = |ctx: &mut ControlContext| *ctx.command = WheelCommand::default();
+        let o = sim.run(&mut [&mut stand as &mut dyn Plugin]);
+        assert_eq!(o.collisions, 1, "{}", o.summary());
+        assert_eq!((o.command_change_mps, o.reversals_per_min), (0.0, 0.0));
+        o.contacts[0].mover.expect("a mover's hit is described")
+    };
+    let behind = hit_from(-3.0, 0.1);
+    assert!(behind.bearing_deg.abs() > 175.0 && behind.bearing_before_deg.abs() > 175.0, "{behind:?}");
+    assert!((behind.mover_speed - 0.1).abs() < 1e-9);
+    assert_eq!(behind.category(), HitCategory::Unseen);
+    let ahead = hit_from(3.0, 0.1);
+    assert!(ahead.bearing_deg.abs() < 5.0, "{ahead:?}");
+    assert_eq!(ahead.category(), HitCategory::While(RobotMotion::Standing));
+    assert_eq!(hit_from(3.0, 0.3).category(), HitCategory::Faster);
 }

@@ -151,7 +151,7 @@ fn dir_worlds(dir: &Path) -> Result<Vec<SuiteWorld>, SuiteError> {
 fn generated(kind: &Kind, seed: u64, count: u32) -> Vec<SuiteWorld> {
     (0..count)
         .map(|i| {
-            let id = format!("{}_{seed}_{i:03}", kind.name());
+            let id = format!("{}_{seed}_{i:03}", kind.stem());
             SuiteWorld {
                 file: None,
                 world: generate::generate(kind, seed, i).map_err(|e| format!("{id}: {e}")),

@@ -1,11 +1,14 @@
 //! Summaries of benchmark records: per navigator and suite, the rates of success, collision,
 //! timeout and dead cycle (with 95 % Wilson intervals when worlds were run with several seeds),
-//! the mean time and path ratio over successes, and the mean BARN score.
+//! the mean time and path ratio over successes, the mean BARN score, the failures by category,
+//! and how smoothly the wheels were commanded (Arena-rosnav and MRPB report smoothness beside
+//! success).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 use super::{Failure, Record, Shard, Status};
+use crate::sim::{HitCategory, RobotMotion};
 
 /// One line of the summary table.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,7 +39,25 @@ pub struct SummaryRow {
     pub replicated: bool,
     /// Failed episodes by category, in [`Failure::ALL`]'s order.
     pub failures: [usize; 6],
+    /// Smoothness: the mean over the episodes that ran of the wheel commands' mean absolute
+    /// change per control period, m/s.
+    pub mean_command_change_mps: Option<f64>,
+    /// Smoothness: the mean over the episodes that ran of the wheel commands' sign reversals
+    /// per minute.
+    pub mean_reversals_per_min: Option<f64>,
+    /// Movers' hits by category, in [`HIT_CATEGORIES`]' order.
+    pub hits: [usize; 6],
 }
+
+/// The categories mover hits are counted in, with their column names.
+pub const HIT_CATEGORIES: [(HitCategory, &str); 6] = [
+    (HitCategory::Unseen, "unseen"),
+    (HitCategory::Faster, "faster"),
+    (HitCategory::While(RobotMotion::Standing), "standing"),
+    (HitCategory::While(RobotMotion::Turning), "turning"),
+    (HitCategory::While(RobotMotion::Backing), "backing"),
+    (HitCategory::While(RobotMotion::Driving), "driving"),
+];
 
 impl SummaryRow {
     /// Episodes that ran (the denominator of every rate).
@@ -97,6 +118,13 @@ impl Summary {
                     successes.iter().filter_map(|r| r.outcome.as_ref().map(|o| o.time_s)).collect();
                 let ratios: Vec<f64> = successes.iter().filter_map(|r| r.path_ratio).collect();
                 let scores: Vec<f64> = g.iter().filter_map(|r| r.barn_score).collect();
+                let ran: Vec<_> = g.iter().filter_map(|r| r.outcome.as_ref()).collect();
+                let changes: Vec<f64> = ran.iter().map(|o| o.command_change_mps).collect();
+                let reversals: Vec<f64> = ran.iter().map(|o| o.reversals_per_min).collect();
+                let hits: Vec<HitCategory> = ran
+                    .iter()
+                    .flat_map(|o| o.contacts.iter().filter_map(|c| c.mover.map(|m| m.category())))
+                    .collect();
                 SummaryRow {
                     label: key.0,
                     suite: key.1,
@@ -111,6 +139,9 @@ impl Summary {
                     mean_barn_score: mean(&scores),
                     replicated: g.iter().any(|r| r.replicate > 0),
                     failures: Failure::ALL.map(|c| g.iter().filter(|r| r.failure == Some(c)).count()),
+                    mean_command_change_mps: mean(&changes),
+                    mean_reversals_per_min: mean(&reversals),
+                    hits: HIT_CATEGORIES.map(|(c, _)| hits.iter().filter(|h| **h == c).count()),
                 }
             })
             .collect();
@@ -188,6 +219,39 @@ impl fmt::Display for Summary {
             .collect();
         writeln!(f)?;
         write_table(f, &header, &rows)?;
+        // How smoothly the wheels were commanded.
+        let header = ["navigator", "suite", "command change mm/s", "reversals /min"].map(String::from);
+        let rows: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.label.clone(),
+                    r.suite.clone(),
+                    opt(r.mean_command_change_mps.map(|v| 1000.0 * v), 2),
+                    opt(r.mean_reversals_per_min, 1),
+                ]
+            })
+            .collect();
+        writeln!(f)?;
+        write_table(f, &header, &rows)?;
+        // How the movers' hits came about, where there were any.
+        if self.rows.iter().any(|r| r.hits.iter().sum::<usize>() > 0) {
+            let mut header = vec!["navigator".to_string(), "suite".to_string(), "mover hits".to_string()];
+            header.extend(HIT_CATEGORIES.map(|(_, name)| name.to_string()));
+            let rows: Vec<Vec<String>> = self
+                .rows
+                .iter()
+                .map(|r| {
+                    let mut cells =
+                        vec![r.label.clone(), r.suite.clone(), r.hits.iter().sum::<usize>().to_string()];
+                    cells.extend(r.hits.map(|n| n.to_string()));
+                    cells
+                })
+                .collect();
+            writeln!(f)?;
+            write_table(f, &header, &rows)?;
+        }
         Ok(())
     }
 }

@@ -7,8 +7,9 @@ use std::sync::Mutex;
 
 use rapier2d::prelude::*;
 
-use super::metrics::{Contact, ContactWith};
+use super::metrics::{Contact, ContactWith, MoverHit, RobotMotion};
 use super::{Simulation, TAG_MOVER};
+use crate::geometry::Point;
 
 /// The largest gap between the robot's disc and an obstacle that counts as touching, m.
 pub const TOUCH: f64 = 1e-3;
@@ -74,7 +75,9 @@ impl Simulation {
         let (Some(robot), time) = (self.physics.colliders.get(self.robot_collider), self.time) else {
             return;
         };
-        let p = self.robot().position;
+        let robot_now = self.robot();
+        let p = robot_now.position;
+        let mut hits = Vec::new();
         for (other, touched) in self.near.0.iter_mut().filter(|(_, t)| !*t) {
             let Some(co) = self.physics.colliders.get(*other) else { continue };
             let gap =
@@ -88,8 +91,31 @@ impl Simulation {
                 } else {
                     ContactWith::Obstacle(index)
                 };
-                self.metrics.contacts.push(Contact { time_s: time, with, robot_position: (p.x, p.y) });
+                hits.push(Contact { time_s: time, with, robot_position: (p.x, p.y), mover: None });
             }
+        }
+        for mut c in hits {
+            if let ContactWith::Mover(i) = c.with {
+                c.mover = Some(self.mover_hit(i, &robot_now));
+            }
+            self.metrics.contacts.push(c);
+        }
+    }
+
+    /// How mover `i`'s hit came about (see [`MoverHit`]).
+    fn mover_hit(&self, i: usize, robot: &super::RobotState) -> MoverHit {
+        let motion = &self.world.movers[i].motion;
+        let bearing = |from: Point, heading: f64, at: Point| {
+            crate::geometry::wrap_angle((at - from).angle() - heading).to_degrees()
+        };
+        let before = self.time - 2.0;
+        let (p0, h0) = self.metrics.pose_at(before).unwrap_or((robot.position, robot.heading));
+        let speed = robot.velocity.dot(Point::from_angle(robot.heading));
+        MoverHit {
+            bearing_deg: bearing(robot.position, robot.heading, motion.position(self.time)),
+            bearing_before_deg: bearing(p0, h0, motion.position(before.max(0.0))),
+            robot_motion: RobotMotion::of(speed, robot.yaw_rate),
+            mover_speed: motion.velocity(self.time).norm(),
         }
     }
 }

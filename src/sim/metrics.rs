@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point;
+use crate::robot::WheelCommand;
 
 /// What the robot touched.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -24,6 +25,79 @@ pub struct Contact {
     pub with: ContactWith,
     /// Where the robot's centre was, m.
     pub robot_position: (f64, f64),
+    /// For a mover's hit, how it came about.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mover: Option<MoverHit>,
+}
+
+/// What the robot did when a mover hit it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RobotMotion {
+    /// Below 2 cm/s and 0.1 rad/s.
+    Standing,
+    /// Turning on the spot (below 2 cm/s, at least 0.1 rad/s).
+    Turning,
+    /// Backing up (at least 2 cm/s backwards).
+    Backing,
+    /// Driving forwards (at least 2 cm/s).
+    Driving,
+}
+
+impl RobotMotion {
+    /// The motion of a robot at `speed` m/s along its heading, turning at `yaw_rate` rad/s.
+    pub fn of(speed: f64, yaw_rate: f64) -> Self {
+        match speed {
+            v if v >= 0.02 => RobotMotion::Driving,
+            v if v <= -0.02 => RobotMotion::Backing,
+            _ if yaw_rate.abs() >= 0.1 => RobotMotion::Turning,
+            _ => RobotMotion::Standing,
+        }
+    }
+}
+
+/// How a mover's hit came about, from the simulated world: where the mover was as the robot's
+/// sonars would see it, at the contact and 2 s before, what the robot was doing, and how fast
+/// the mover went. The sonar ring sees the front half (±92.5°: the outer sensors at ±80° with
+/// their 12.5° half cones); a mover outside it at both times came unseen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MoverHit {
+    /// The mover centre's bearing from the robot's heading at the contact, degrees.
+    pub bearing_deg: f64,
+    /// The same 2 s before the contact (from the robot's pose then), degrees.
+    pub bearing_before_deg: f64,
+    /// What the robot was doing at the contact.
+    pub robot_motion: RobotMotion,
+    /// The mover's speed at the contact, m/s.
+    pub mover_speed: f64,
+}
+
+/// Half the angle the sonar ring sees, degrees.
+pub const RING_VIEW_DEG: f64 = 92.5;
+
+/// What a mover's hit is counted as, in this order: unseen (outside the ring at the contact and
+/// 2 s before), by a mover faster than the robot's top speed, or by what the robot was doing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum HitCategory {
+    /// From outside the sonar ring at the contact and 2 s before (behind or the flank).
+    Unseen,
+    /// Seen, but faster than the robot can drive.
+    Faster,
+    /// Seen and slower, the robot standing, turning, backing or driving.
+    While(RobotMotion),
+}
+
+impl MoverHit {
+    /// What the hit counts as.
+    pub fn category(&self) -> HitCategory {
+        let seen = |b: f64| b.abs() <= RING_VIEW_DEG;
+        if !seen(self.bearing_deg) && !seen(self.bearing_before_deg) {
+            HitCategory::Unseen
+        } else if self.mover_speed > crate::robot::MAX_WHEEL_SPEED {
+            HitCategory::Faster
+        } else {
+            HitCategory::While(self.robot_motion)
+        }
+    }
 }
 
 /// The result of an episode.
@@ -62,6 +136,14 @@ pub struct Outcome {
     /// …and how much it turned in all, rad (telling a stall, circling and rocking apart).
     #[serde(default)]
     pub window_turn_rad: f64,
+    /// Smoothness: the mean absolute change of the wheel commands from one control period to
+    /// the next (both wheels' mean), m/s.
+    #[serde(default)]
+    pub command_change_mps: f64,
+    /// Smoothness: sign reversals of the wheel commands (either wheel, forwards to backwards
+    /// or back, ignoring commands within 1 mm/s of zero) per minute.
+    #[serde(default)]
+    pub reversals_per_min: f64,
 }
 
 impl Outcome {
@@ -105,6 +187,36 @@ pub(crate) struct MetricsRecorder {
     obstacle_speed: f64,
     /// How far the clearance query looks: a clearance beyond it reads infinity.
     clearance_range: f64,
+    smoothness: Smoothness,
+}
+
+/// Commands within this of zero have no sign, m/s.
+const SIGN_DEADBAND: f64 = 1e-3;
+
+/// The wheel commands' changes and sign reversals, period by period.
+#[derive(Clone, Debug, Default)]
+struct Smoothness {
+    last: Option<WheelCommand>,
+    changes: u64,
+    change_sum: f64,
+    signs: [f64; 2],
+    reversals: u64,
+}
+
+impl Smoothness {
+    fn take(&mut self, c: WheelCommand) {
+        if let Some(p) = self.last.replace(c) {
+            self.changes += 1;
+            self.change_sum += 0.5 * ((c.left - p.left).abs() + (c.right - p.right).abs());
+        }
+        for (v, last) in [c.left, c.right].into_iter().zip(&mut self.signs) {
+            if v.abs() > SIGN_DEADBAND {
+                let s = v.signum();
+                self.reversals += (*last != 0.0 && s != *last) as u64;
+                *last = s;
+            }
+        }
+    }
 }
 
 /// Room left for the f32 rounding of computed clearances (µm) when deciding a query cannot lower
@@ -140,6 +252,7 @@ impl MetricsRecorder {
             last_clearance_at: (start, 0.0),
             obstacle_speed,
             clearance_range,
+            smoothness: Smoothness::default(),
         }
     }
 
@@ -186,6 +299,16 @@ impl MetricsRecorder {
         self.longest_no_progress = self.longest_no_progress.max(time - self.last_progress_time);
     }
 
+    /// The robot's pose in the trace at or before `time` (position, heading), if kept.
+    pub fn pose_at(&self, time: f64) -> Option<(Point, f64)> {
+        self.trace.iter().rev().find(|(t, _, _)| *t <= time + 1e-9).map(|(_, p, h)| (*p, *h))
+    }
+
+    /// Takes the wheel command a control period decided.
+    pub fn command(&mut self, command: WheelCommand) {
+        self.smoothness.take(command);
+    }
+
     pub fn outcome(
         &self,
         world: &str,
@@ -212,7 +335,10 @@ impl MetricsRecorder {
             .filter(|w| w[1].1.is_finite())
             .map(|w| crate::geometry::wrap_angle(w[1].1 - w[0].1).abs())
             .sum();
+        let m = &self.smoothness;
         Outcome {
+            command_change_mps: if m.changes > 0 { m.change_sum / m.changes as f64 } else { 0.0 },
+            reversals_per_min: if time > 0.0 { m.reversals as f64 * 60.0 / time } else { 0.0 },
             window_path_m,
             window_span_m,
             window_turn_rad,
@@ -264,6 +390,35 @@ mod tests {
     }
 
     #[test]
+    fn a_hit_is_unseen_from_behind_faster_or_by_the_robots_motion() {
+        let hit = |bearing_deg, bearing_before_deg, robot_motion, mover_speed| {
+            MoverHit { bearing_deg, bearing_before_deg, robot_motion, mover_speed }.category()
+        };
+        assert_eq!(hit(170.0, -120.0, RobotMotion::Driving, 0.05), HitCategory::Unseen);
+        assert_eq!(hit(170.0, 60.0, RobotMotion::Driving, 0.05), HitCategory::While(RobotMotion::Driving));
+        assert_eq!(hit(92.0, 100.0, RobotMotion::Standing, 0.05), HitCategory::While(RobotMotion::Standing));
+        assert_eq!(hit(10.0, 5.0, RobotMotion::Turning, 0.2), HitCategory::Faster);
+        assert_eq!(RobotMotion::of(0.01, 0.5), RobotMotion::Turning);
+        assert_eq!(RobotMotion::of(-0.05, 0.5), RobotMotion::Backing);
+        assert_eq!(RobotMotion::of(0.0, 0.05), RobotMotion::Standing);
+        assert_eq!(RobotMotion::of(0.1, 1.0), RobotMotion::Driving);
+    }
+
+    #[test]
+    fn smoothness_counts_the_commands_changes_and_sign_reversals() {
+        let mut m = Smoothness::default();
+        let c = |l, r| WheelCommand { left: l, right: r };
+        // Chattering between −0.1 and +0.1 on the left wheel, the right one steady; a command
+        // within the deadband of zero has no sign and reverses nothing.
+        for cmd in [c(0.1, 0.1), c(-0.1, 0.1), c(0.0005, 0.1), c(0.1, 0.1), c(-0.1, 0.1)] {
+            m.take(cmd);
+        }
+        assert_eq!((m.changes, m.reversals), (4, 3));
+        // Mean of 0.5·(|Δl| + |Δr|): (0.2 + 0.1005 + 0.0995 + 0.2) / 2 / 4.
+        assert!((m.change_sum / m.changes as f64 - 0.075).abs() < 1e-12);
+    }
+
+    #[test]
     fn summary_reads_as_one_line() {
         let mut o = Outcome {
             world: "u_trap".into(),
@@ -279,6 +434,8 @@ mod tests {
             window_path_m: 0.0,
             window_span_m: 0.0,
             window_turn_rad: 0.0,
+            command_change_mps: 0.0,
+            reversals_per_min: 0.0,
         };
         assert_eq!(
             o.summary(),

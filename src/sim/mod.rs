@@ -29,7 +29,7 @@ pub mod trajectory;
 
 use rapier2d::prelude::*;
 
-pub use metrics::{Contact, ContactWith, Outcome};
+pub use metrics::{Contact, ContactWith, HitCategory, MoverHit, Outcome, RING_VIEW_DEG, RobotMotion};
 pub use plugin::{ControlContext, DriverPlugin, Plugin};
 pub use recorder::{Recorder, Snapshot};
 

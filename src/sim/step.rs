@@ -55,6 +55,7 @@ impl Simulation {
             });
         }
         self.command = command;
+        self.metrics.command(command);
         self.telemetry = telemetry;
         self.stop_requested |= stop;
     }

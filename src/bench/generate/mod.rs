@@ -1,5 +1,6 @@
 //! Seeded world generators for the benchmark suites: cellular-automaton clutter like BARN's,
-//! U/V/spiral traps, perfect mazes, and fields crossed by movers.
+//! U/V/spiral traps, perfect mazes, fields crossed by movers, DynaBARN-like fields of movers on
+//! smooth random paths, and office floor plans.
 //!
 //! A world is a pure function of the generator's parameters, the seed and the world's index:
 //! the random numbers come from ChaCha8 (seeded from the seed, one stream per index), which gives
@@ -14,7 +15,9 @@
 
 mod clutter;
 mod crossing;
+mod dynamic;
 mod maze;
+mod office;
 mod traps;
 
 use rand::{Rng, SeedableRng};
@@ -23,7 +26,9 @@ use serde::{Deserialize, Serialize};
 
 pub use clutter::ClutterParams;
 pub use crossing::CrossingParams;
+pub use dynamic::{DynamicParams, Level};
 pub use maze::MazeParams;
+pub use office::OfficeParams;
 pub use traps::TrapParams;
 
 use crate::geometry::Point;
@@ -42,6 +47,10 @@ pub enum Kind {
     Maze(MazeParams),
     /// Fields crossed by movers.
     Crossing(CrossingParams),
+    /// Open fields of movers on smooth random paths (DynaBARN's recipe), at a level.
+    Dynamic(DynamicParams),
+    /// Office floor plans: rooms, doors, furniture.
+    Office(OfficeParams),
 }
 
 impl Kind {
@@ -52,6 +61,17 @@ impl Kind {
             Kind::Traps(_) => "traps",
             Kind::Maze(_) => "maze",
             Kind::Crossing(_) => "crossing",
+            Kind::Dynamic(_) => "dynamic",
+            Kind::Office(_) => "office",
+        }
+    }
+
+    /// The generated worlds' names begin with this: the kind's name, with the level for
+    /// dynamic fields (`dynamic_hard_1_007`).
+    pub fn stem(&self) -> String {
+        match self {
+            Kind::Dynamic(p) => format!("dynamic_{}", p.level.name()),
+            _ => self.name().to_string(),
         }
     }
 
@@ -62,12 +82,14 @@ impl Kind {
             "traps" => Kind::Traps(TrapParams::default()),
             "maze" => Kind::Maze(MazeParams::default()),
             "crossing" => Kind::Crossing(CrossingParams::default()),
+            "dynamic" => Kind::Dynamic(DynamicParams::default()),
+            "office" => Kind::Office(OfficeParams::default()),
             _ => return None,
         })
     }
 
     /// The kinds' names, as on the command line.
-    pub const NAMES: [&'static str; 4] = ["clutter", "traps", "maze", "crossing"];
+    pub const NAMES: [&'static str; 6] = ["clutter", "traps", "maze", "crossing", "dynamic", "office"];
 }
 
 /// An inclusive range `(low, high)` a parameter is drawn from (uniformly); `(v, v)` fixes it.
@@ -136,7 +158,7 @@ const PLAN_RESOLUTION: f64 = 0.05;
 pub fn generate(kind: &Kind, seed: u64, index: u32) -> Result<World, GenerateError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(index as u64);
-    let name = format!("{}_{seed}_{index:03}", kind.name());
+    let name = format!("{}_{seed}_{index:03}", kind.stem());
     let planner = PlannerConfig { resolution: PLAN_RESOLUTION, ..PlannerConfig::default() };
     for _ in 0..MAX_DRAWS {
         let mut world = match kind {
@@ -144,6 +166,8 @@ pub fn generate(kind: &Kind, seed: u64, index: u32) -> Result<World, GenerateErr
             Kind::Traps(p) => p.draw(&mut rng)?,
             Kind::Maze(p) => p.draw(&mut rng)?,
             Kind::Crossing(p) => p.draw(&mut rng)?,
+            Kind::Dynamic(p) => p.draw(&mut rng)?,
+            Kind::Office(p) => p.draw(&mut rng)?,
         };
         world.name = name.clone();
         round_world(&mut world);
