@@ -60,7 +60,8 @@
 //! - [`training`]: the supervisor that demonstrates a path (Fig 10) and the recorder of a
 //!   controller's inputs: training data, made with the simulation's ground truth.
 //! - [`telemetry`]: named values on typed channels, from controllers to loggers.
-//! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with its layouts.
+//! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with its layouts
+//!   (with the `rerun` feature, on by default).
 //! - [`trajectory`]: measures on recorded paths (smoothness, Hausdorff distance).
 //! - [`ron_file`]: RON files with errors that name the file, line and column.
 //!
@@ -92,6 +93,7 @@ pub mod generate;
 pub mod learn;
 pub mod nav;
 pub mod planner;
+#[cfg(feature = "rerun")]
 pub mod rerun_log;
 pub mod robot;
 pub mod ron_file;
