@@ -78,10 +78,10 @@ pub struct Entry {
     pub name: &'static str,
     /// One line on what it is.
     pub about: &'static str,
-    build: fn(&Choice) -> Result<Box<dyn Driver>, ControllerError>,
+    build: fn(&Choice) -> Result<Box<dyn Driver + Send>, ControllerError>,
 }
 
-fn paper(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
+fn paper(c: &Choice) -> Result<Box<dyn Driver + Send>, ControllerError> {
     if c.config_file.is_some() {
         return Err(ControllerError::Misplaced(
             "the paper navigator takes its settings as options (--no-memory, --wheel-model…), not a file"
@@ -91,7 +91,7 @@ fn paper(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
     Ok(Box::new(Navigator::new(c.fuzzy.clone(), c.paper.clone())))
 }
 
-fn robust(c: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
+fn robust(c: &Choice) -> Result<Box<dyn Driver + Send>, ControllerError> {
     let mut config: RobustConfig = c.settings()?;
     for s in &c.without {
         config = config.without(s).ok_or_else(|| ControllerError::UnknownStrategy(s.clone()))?;
@@ -140,6 +140,12 @@ pub fn names() -> impl Iterator<Item = &'static str> {
 
 /// Builds the chosen controller (a fresh one, for one episode).
 pub fn build(choice: &Choice) -> Result<Box<dyn Driver>, ControllerError> {
+    Ok(build_send(choice)?)
+}
+
+/// Builds the chosen controller as one that may move to another thread (every registered
+/// controller can): for environments stepped in parallel, each with its own.
+pub fn build_send(choice: &Choice) -> Result<Box<dyn Driver + Send>, ControllerError> {
     if !choice.without.is_empty() && choice.name != "robust" {
         return Err(ControllerError::Misplaced(
             "--without switches off strategies of the robust navigator only".into(),

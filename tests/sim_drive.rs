@@ -261,3 +261,46 @@ fn a_negative_wheel_axes_tolerance_is_refused() {
         assert!(err.to_string().contains("wheel axes' tolerance"), "{err}");
     }
 }
+
+/// A caller that decides each period's command itself between `sense_period` and
+/// `advance_period` (the Python environment) runs the episode a driver plugin runs, bit for
+/// bit, noise draws included.
+#[test]
+fn a_period_commanded_from_outside_is_the_driver_plugins() {
+    use neurofuzzy_nav::controllers::{self, Choice};
+    use neurofuzzy_nav::robot::noise::NoiseModel;
+    use neurofuzzy_nav::robot::{Driver, RobotContext};
+    use neurofuzzy_nav::telemetry::Telemetry;
+
+    let world =
+        World::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/u_trap.ron"))).unwrap();
+    let config = SimConfig { noise: Some(NoiseModel::typical()), seed: 5, ..SimConfig::default() };
+    let mut driver = controllers::build(&Choice::paper()).unwrap();
+    let mut sim = Simulation::new(&world, config.clone()).unwrap();
+    let expected = sim.run(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]);
+
+    let mut driver = controllers::build(&Choice::paper()).unwrap();
+    let mut sim = Simulation::new(&world, config).unwrap();
+    let mut telemetry = Telemetry::default();
+    loop {
+        let sensors = *sim.sense_period();
+        assert_eq!(sim.sense_period(), &sensors, "read once per period");
+        let mut command = sim.command();
+        let mut stop = false;
+        telemetry.clear();
+        driver.on_control(&mut RobotContext {
+            sensors: &sensors,
+            sonar_noise: &sim.sensor_model().sonar,
+            time: sim.time(),
+            control_period: sim.control_dt(),
+            command: &mut command,
+            telemetry: &mut telemetry,
+            stop: &mut stop,
+        });
+        if !sim.advance_period(command, &mut []) {
+            break;
+        }
+        assert_eq!(sim.step_count() % sim.steps_per_control(), 0);
+    }
+    assert_eq!(sim.outcome(), Some(&expected));
+}

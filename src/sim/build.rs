@@ -148,6 +148,7 @@ impl Simulation {
             finished: None,
             stop_requested: false,
             started: false,
+            sensed_at: None,
         };
         let d = sim.target_position().distance(start);
         let obstacle_speed = world.movers.iter().map(|m| m.motion.speed_bound()).fold(0.0, f64::max);

@@ -170,6 +170,8 @@ pub struct Simulation {
     finished: Option<Outcome>,
     stop_requested: bool,
     started: bool,
+    /// The physics step at which the sensors were last read (once per control period).
+    sensed_at: Option<u64>,
 }
 
 /// What the simulation lets plugins and loggers read.

@@ -4,7 +4,7 @@
 use rapier2d::prelude::*;
 
 use super::plugin::{ControlContext, Plugin};
-use super::{Outcome, Simulation};
+use super::{Outcome, Simulation, WheelCommand};
 use crate::world::Motion;
 use crate::world::geometry::vector;
 
@@ -39,10 +39,58 @@ impl Simulation {
         self.finished.clone().expect("the loop ends only when the episode has")
     }
 
+    /// Reads the sensors of the control period that begins now and returns them, for a caller
+    /// that decides the period's command itself between the readings and the physics (a
+    /// Gymnasium environment, a policy outside the plugins): then
+    /// [`advance_period`](Self::advance_period) applies it. The readings are those a
+    /// [`DriverPlugin`](super::DriverPlugin) would get in [`step`](Self::step): the same noise
+    /// draws, once per period (calling this again in the same period returns the same readings).
+    pub fn sense_period(&mut self) -> &super::Sensors {
+        if self.sensed_at != Some(self.step) {
+            self.sensors = self.read_sensors();
+            self.sensed_at = Some(self.step);
+        }
+        &self.sensors
+    }
+
+    /// One whole control period under `command`: this period's readings (read now unless
+    /// [`sense_period`](Self::sense_period) already has), the plugins' control with `command` as
+    /// the command so far (a later plugin may still override it, as in [`step`](Self::step)), then
+    /// the physics steps up to the next period or the end of the episode. With the command a
+    /// driver would have set, the episode is the one [`step`](Self::step) runs with that driver,
+    /// bit for bit. Returns `false` once the episode has ended.
+    pub fn advance_period(&mut self, command: WheelCommand, plugins: &mut [&mut dyn Plugin]) -> bool {
+        if self.finished.is_some() {
+            return false;
+        }
+        if !self.started {
+            self.started = true;
+            for p in plugins.iter_mut() {
+                p.on_start(self);
+            }
+        }
+        self.sense_period();
+        self.run_control_plugins(command, plugins);
+        loop {
+            self.advance_physics();
+            let distance = self.measure(plugins);
+            if self.end_if_over(plugins, distance) {
+                return false;
+            }
+            if self.step.is_multiple_of(self.steps_per_control) {
+                return true;
+            }
+        }
+    }
+
     /// Fresh sensor readings, then each plugin in turn with the command so far.
     fn control_period(&mut self, plugins: &mut [&mut dyn Plugin]) {
-        self.sensors = self.read_sensors();
-        let mut command = self.command;
+        self.sense_period();
+        self.run_control_plugins(self.command, plugins);
+    }
+
+    /// Each plugin in turn, starting from `command`, with this period's readings.
+    fn run_control_plugins(&mut self, mut command: WheelCommand, plugins: &mut [&mut dyn Plugin]) {
         let mut telemetry = std::mem::take(&mut self.telemetry);
         telemetry.clear();
         let mut stop = false;
