@@ -270,6 +270,7 @@ fn a_period_commanded_from_outside_is_the_driver_plugins() {
     use neurofuzzy_nav::controllers::{self, Choice};
     use neurofuzzy_nav::robot::noise::NoiseModel;
     use neurofuzzy_nav::robot::{Driver, RobotContext};
+    use neurofuzzy_nav::ron_file::RonFile;
     use neurofuzzy_nav::telemetry::Telemetry;
 
     let world =
