@@ -30,7 +30,7 @@ pub enum EnvError {
     #[error(transparent)]
     Suite(#[from] SuiteError),
     /// A world of the suite could not be read or generated.
-    #[error("{id}: {message}")]
+    #[error("{}", located(id, message))]
     World {
         /// The world's file or name.
         id: String,
@@ -58,6 +58,11 @@ pub enum EnvError {
     /// `step` before `reset`, or after the episode ended.
     #[error("{0}")]
     State(&'static str),
+}
+
+/// A world's error, prefixed with the world unless it names it already (a file's error does).
+fn located(id: &str, message: &str) -> String {
+    if message.starts_with(id) { message.to_string() } else { format!("{id}: {message}") }
 }
 
 /// What an action is.
