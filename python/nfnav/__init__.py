@@ -87,6 +87,11 @@ class NavEnv(gym.Env):
         expert: a controller's name (``"robust"``...): ``info["expert_action"]`` is then what it
             would do in the state the step ends in.
         time_limit: overrides the worlds' time limits, s (``truncated`` at the limit).
+        physics_dt: the physics step, s (0.01: ten per 0.1 s period, as every figure of the
+            crate; larger is faster and coarser).
+        wheel_axes_tolerance: re-anchor the wheel joints only when they lag the heading by more
+            than this, rad (``nfnav run --wheel-axes-tolerance``: faster, slightly different
+            trajectories); None re-anchors every step.
         reward_progress, reward_contact, reward_reach, reward_time: the reward's weights.
         render_mode: ``"rgb_array"`` (a raster of the world) or ``"rerun"`` (records each
             episode to ``rrd``, where nfnav is built with Rerun).
@@ -103,6 +108,8 @@ class NavEnv(gym.Env):
         action: str = "accelerations",
         expert: Optional[str] = None,
         time_limit: Optional[float] = None,
+        physics_dt: float = 0.01,
+        wheel_axes_tolerance: Optional[float] = None,
         reward_progress: float = 10.0,
         reward_contact: float = 10.0,
         reward_reach: float = 10.0,
@@ -125,6 +132,8 @@ class NavEnv(gym.Env):
             action=action,
             expert=expert,
             time_limit=time_limit,
+            physics_dt=physics_dt,
+            wheel_axes_tolerance=wheel_axes_tolerance,
             reward_progress=reward_progress,
             reward_contact=reward_contact,
             reward_reach=reward_reach,
@@ -218,6 +227,8 @@ class VectorNavEnv(VectorEnv):
         action: str = "accelerations",
         expert: Optional[str] = None,
         time_limit: Optional[float] = None,
+        physics_dt: float = 0.01,
+        wheel_axes_tolerance: Optional[float] = None,
         reward_progress: float = 10.0,
         reward_contact: float = 10.0,
         reward_reach: float = 10.0,
@@ -231,6 +242,8 @@ class VectorNavEnv(VectorEnv):
             action=action,
             expert=expert,
             time_limit=time_limit,
+            physics_dt=physics_dt,
+            wheel_axes_tolerance=wheel_axes_tolerance,
             reward_progress=reward_progress,
             reward_contact=reward_contact,
             reward_reach=reward_reach,

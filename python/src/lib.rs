@@ -45,6 +45,7 @@ fn config(
     action: &str,
     expert: Option<String>,
     time_limit: Option<f64>,
+    physics: (f64, Option<f64>),
     reward: (f64, f64, f64, f64),
     keep_trail: bool,
 ) -> Result<Config, EnvError> {
@@ -61,6 +62,9 @@ fn config(
         }
         sim.time_limit = Some(t);
     }
+    (sim.physics_dt, sim.wheel_axes_tolerance) = physics;
+    // Checked on the first world: the settings are the same for all.
+    neurofuzzy_nav::sim::Simulation::new(&worlds[0].1, sim.clone())?;
     let (progress, contact, reach, time) = reward;
     let reward = Reward { progress, contact, reach, time };
     if [progress, contact, reach, time].iter().any(|w| !w.is_finite()) {
@@ -138,8 +142,8 @@ struct CoreEnv {
 impl CoreEnv {
     #[new]
     #[pyo3(signature = (world=None, suite=None, noise=None, action="accelerations", expert=None,
-        time_limit=None, reward_progress=10.0, reward_contact=10.0, reward_reach=10.0,
-        reward_time=0.1, keep_trail=false, rrd=None))]
+        time_limit=None, physics_dt=0.01, wheel_axes_tolerance=None, reward_progress=10.0,
+        reward_contact=10.0, reward_reach=10.0, reward_time=0.1, keep_trail=false, rrd=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         world: Option<PathBuf>,
@@ -148,6 +152,8 @@ impl CoreEnv {
         action: &str,
         expert: Option<String>,
         time_limit: Option<f64>,
+        physics_dt: f64,
+        wheel_axes_tolerance: Option<f64>,
         reward_progress: f64,
         reward_contact: f64,
         reward_reach: f64,
@@ -156,8 +162,9 @@ impl CoreEnv {
         rrd: Option<PathBuf>,
     ) -> PyResult<Self> {
         let reward = (reward_progress, reward_contact, reward_reach, reward_time);
-        let cfg =
-            config(world, suite, noise, action, expert, time_limit, reward, keep_trail).map_err(to_py)?;
+        let physics = (physics_dt, wheel_axes_tolerance);
+        let cfg = config(world, suite, noise, action, expert, time_limit, physics, reward, keep_trail)
+            .map_err(to_py)?;
         #[cfg(not(feature = "rerun"))]
         if rrd.is_some() {
             return Err(PyValueError::new_err(
@@ -358,8 +365,8 @@ type VecStep<'py> = (
 impl CoreVecEnv {
     #[new]
     #[pyo3(signature = (num_envs, world=None, suite=None, noise=None, action="accelerations",
-        expert=None, time_limit=None, reward_progress=10.0, reward_contact=10.0,
-        reward_reach=10.0, reward_time=0.1))]
+        expert=None, time_limit=None, physics_dt=0.01, wheel_axes_tolerance=None,
+        reward_progress=10.0, reward_contact=10.0, reward_reach=10.0, reward_time=0.1))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,
@@ -369,6 +376,8 @@ impl CoreVecEnv {
         action: &str,
         expert: Option<String>,
         time_limit: Option<f64>,
+        physics_dt: f64,
+        wheel_axes_tolerance: Option<f64>,
         reward_progress: f64,
         reward_contact: f64,
         reward_reach: f64,
@@ -378,8 +387,9 @@ impl CoreVecEnv {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
         let reward = (reward_progress, reward_contact, reward_reach, reward_time);
-        let cfg =
-            Arc::new(config(world, suite, noise, action, expert, time_limit, reward, false).map_err(to_py)?);
+        let physics = (physics_dt, wheel_axes_tolerance);
+        let cfg = config(world, suite, noise, action, expert, time_limit, physics, reward, false);
+        let cfg = Arc::new(cfg.map_err(to_py)?);
         let envs = (0..num_envs).map(|_| Env::new(cfg.clone())).collect();
         Ok(CoreVecEnv { envs: Mutex::new(envs), pending: Mutex::new(vec![false; num_envs]) })
     }

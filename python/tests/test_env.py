@@ -260,6 +260,10 @@ def test_bad_options_raise():
         nfnav.NavEnv(world=U_TRAP, noise="no_such_noise.ron")
     with pytest.raises(ValueError, match="time_limit"):
         nfnav.NavEnv(world=U_TRAP, time_limit=float("nan"))
+    with pytest.raises(ValueError, match="physics step"):
+        nfnav.NavEnv(world=U_TRAP, physics_dt=0.0)
+    with pytest.raises(ValueError, match="tolerance"):
+        nfnav.VectorNavEnv(2, world=U_TRAP, wheel_axes_tolerance=-1.0)
     with pytest.raises(ValueError, match="world 9"):
         nfnav.NavEnv(world=U_TRAP).reset(seed=0, options={"world": 9})
     with pytest.raises(TypeError):
