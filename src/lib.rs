@@ -63,7 +63,8 @@
 //!   recorded paths ([`sim::trajectory`]).
 //! - [`training`]: the supervisor that demonstrates a path (Fig 10) and the recorder of a
 //!   controller's inputs: training data, made with the simulation's ground truth.
-//! - [`rerun_log`]: a logging plugin that records runs for the Rerun viewer, with its layouts.
+//! - `rerun_log`: a logging plugin that records runs for the Rerun viewer, with its layouts
+//!   (with the `rerun` feature, on by default).
 //! - [`ron_file`]: RON files with errors that name the file, line and column.
 //! - [`prelude`]: the common imports of a program that runs the simulator.
 //!
@@ -94,6 +95,7 @@ pub mod learn;
 pub mod nav;
 pub mod planner;
 pub mod prelude;
+#[cfg(feature = "rerun")]
 pub mod rerun_log;
 pub mod robot;
 pub mod ron_file;

@@ -45,7 +45,7 @@ pub struct SummaryRow {
     /// Smoothness: the mean over the episodes that ran of the wheel commands' sign reversals
     /// per minute.
     pub mean_reversals_per_min: Option<f64>,
-    /// Movers' hits by category, in [`HIT_CATEGORIES`]' order.
+    /// Movers' hits by category: unseen, faster, while standing, turning, backing, driving.
     pub hits: [usize; 6],
 }
 

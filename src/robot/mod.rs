@@ -1,5 +1,5 @@
 //! The paper's robot (Section III): geometry, sonar ring and the physical parameters of its drive,
-//! and its inputs and outputs ([`io`]); a controller is a [`Driver`], which sees only what the
+//! and its inputs and outputs ([`Sensors`], [`WheelCommand`]); a controller is a [`Driver`], which sees only what the
 //! robot has ([`RobotContext`]), so the navigation algorithms build without the simulator.
 
 mod driver;
