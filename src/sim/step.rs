@@ -16,14 +16,8 @@ impl Simulation {
     /// Advances one physics step (running the control plugins first when a control period
     /// begins). Returns `false` once the episode has ended.
     pub fn step(&mut self, plugins: &mut [&mut dyn Plugin]) -> bool {
-        if self.finished.is_some() {
+        if !self.begin(plugins) {
             return false;
-        }
-        if !self.started {
-            self.started = true;
-            for p in plugins.iter_mut() {
-                p.on_start(self);
-            }
         }
         if self.step.is_multiple_of(self.steps_per_control) {
             self.control_period(plugins);
@@ -60,14 +54,8 @@ impl Simulation {
     /// driver would have set, the episode is the one [`step`](Self::step) runs with that driver,
     /// bit for bit. Returns `false` once the episode has ended.
     pub fn advance_period(&mut self, command: WheelCommand, plugins: &mut [&mut dyn Plugin]) -> bool {
-        if self.finished.is_some() {
+        if !self.begin(plugins) {
             return false;
-        }
-        if !self.started {
-            self.started = true;
-            for p in plugins.iter_mut() {
-                p.on_start(self);
-            }
         }
         self.sense_period();
         self.run_control_plugins(command, plugins);
@@ -81,6 +69,20 @@ impl Simulation {
                 return true;
             }
         }
+    }
+
+    /// Starts the plugins before the first step; `false` once the episode has ended.
+    fn begin(&mut self, plugins: &mut [&mut dyn Plugin]) -> bool {
+        if self.finished.is_some() {
+            return false;
+        }
+        if !self.started {
+            self.started = true;
+            for p in plugins.iter_mut() {
+                p.on_start(self);
+            }
+        }
+        true
     }
 
     /// Fresh sensor readings, then each plugin in turn with the command so far.
