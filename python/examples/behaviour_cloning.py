@@ -27,7 +27,7 @@ import numpy as np
 import nfnav
 
 ROOT = Path(__file__).resolve().parents[2]
-TRAIN_SUITE = ROOT / "benches" / "suites" / "clutter.ron"  # clutter, seed 1, 100 worlds
+TRAIN_SUITE = ROOT / "worlds" / "suites" / "clutter.ron"  # clutter, seed 1, 100 worlds
 SCALE = np.array([2.55] * 9 + [10.0, np.pi, 0.15, 0.15, 0.15], dtype=np.float32)
 
 

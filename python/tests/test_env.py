@@ -17,7 +17,7 @@ import nfnav
 ROOT = Path(__file__).resolve().parents[2]
 U_TRAP = ROOT / "worlds" / "u_trap.ron"
 MOVING = ROOT / "worlds" / "moving_obstacles.ron"
-PAPER_SUITE = ROOT / "benches" / "suites" / "paper.ron"
+PAPER_SUITE = ROOT / "worlds" / "suites" / "paper.ron"
 
 
 def nfnav_run_json(world: Path) -> dict:
