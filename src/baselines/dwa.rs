@@ -148,7 +148,7 @@ impl Driver for Dwa {
         let dt = ctx.control_period;
         let (pose, target) = self.odometer.update(&s, dt);
         self.echoes.update(pose, &s.sonar, ctx.time);
-        let (v0, w0) = (s.odometry.speed(), (s.odometry.right - s.odometry.left) / WHEEL_BASE);
+        let (v0, w0) = (s.odometry.speed(), s.odometry.turn_rate());
         let chosen = self.choose(pose.position, pose.heading, v0, w0, target, dt);
         let (v, w) = match chosen {
             Some((v, w)) if !(v.abs() < 1e-3 && v0.abs() < 1e-3) => (v, w),

@@ -3,7 +3,6 @@
 //! target is in that frame follows from the target sensor's distance and bearing.
 
 use crate::geometry::{Point, wrap_angle};
-use crate::robot::WHEEL_BASE;
 use crate::robot::{Odometry, Sensors, TargetReading};
 
 /// A pose in the odometry frame.
@@ -70,8 +69,7 @@ impl DeadReckoning {
     /// Moves the pose on by `dt` s at the measured wheel speeds (exactly along the arc they
     /// describe).
     pub fn update(&mut self, odometry: Odometry, dt: f64) {
-        let omega = (odometry.right - odometry.left) / WHEEL_BASE;
-        self.pose = self.pose.along_arc(odometry.speed(), omega, dt);
+        self.pose = self.pose.along_arc(odometry.speed(), odometry.turn_rate(), dt);
     }
 
     /// Where the target sensor's reading puts the target in the odometry frame.
@@ -111,6 +109,7 @@ impl Odometer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::WHEEL_BASE;
 
     #[test]
     fn straight_turn_and_arc() {

@@ -69,6 +69,11 @@ impl Odometry {
     pub fn speed(&self) -> f64 {
         0.5 * (self.left + self.right)
     }
+
+    /// Robot turn rate (v_r − v_l) / wheel base, rad/s, counter-clockwise positive.
+    pub fn turn_rate(&self) -> f64 {
+        (self.right - self.left) / super::WHEEL_BASE
+    }
 }
 
 /// One control period's sensor readings.

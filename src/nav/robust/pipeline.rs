@@ -24,7 +24,7 @@ use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
 use crate::nav::memory::StateMemory;
-use crate::robot::{Sensors, WHEEL_BASE, WheelCommand};
+use crate::robot::{Sensors, WheelCommand};
 
 /// One part of the robust navigator: what it senses, believes, proposes, constrains and takes
 /// over, each with an empty default. It keeps its own state between periods.
@@ -147,7 +147,7 @@ impl<'a> Period<'a> {
 
     /// The robot's turn rate by its odometer, rad/s.
     pub fn turn_rate(&self) -> f64 {
-        (self.sensors.odometry.right - self.sensors.odometry.left) / WHEEL_BASE
+        self.sensors.odometry.turn_rate()
     }
 }
 
