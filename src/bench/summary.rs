@@ -160,6 +160,25 @@ pub fn wilson_interval(k: usize, n: usize) -> (f64, f64) {
     ((centre - half).max(0.0), (centre + half).min(1.0))
 }
 
+impl Summary {
+    /// One table: a line per row, its navigator and suite, then `cells` of it.
+    fn table(
+        &self,
+        f: &mut fmt::Formatter<'_>,
+        columns: &[&str],
+        cells: impl Fn(&SummaryRow) -> Vec<String>,
+    ) -> fmt::Result {
+        let header: Vec<String> =
+            ["navigator", "suite"].iter().chain(columns).map(|c| c.to_string()).collect();
+        let rows: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|r| [r.label.clone(), r.suite.clone()].into_iter().chain(cells(r)).collect())
+            .collect();
+        write_table(f, &header, &rows)
+    }
+}
+
 impl fmt::Display for Summary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let pct = |row: &SummaryRow, k: usize| {
@@ -172,9 +191,7 @@ impl fmt::Display for Summary {
             }
         };
         let opt = |v: Option<f64>, digits: usize| v.map_or("–".to_string(), |v| format!("{v:.digits$}"));
-        let header = [
-            "navigator",
-            "suite",
+        let columns = [
             "episodes",
             "errors",
             "success %",
@@ -185,72 +202,44 @@ impl fmt::Display for Summary {
             "path ratio",
             "BARN score",
         ];
-        let rows: Vec<Vec<String>> = self
-            .rows
-            .iter()
-            .map(|r| {
-                vec![
-                    r.label.clone(),
-                    r.suite.clone(),
-                    r.episodes.to_string(),
-                    r.errors.to_string(),
-                    pct(r, r.successes),
-                    pct(r, r.collisions),
-                    pct(r, r.timeouts),
-                    pct(r, r.dead_cycles),
-                    opt(r.mean_time_s, 1),
-                    opt(r.mean_path_ratio, 3),
-                    opt(r.mean_barn_score, 4),
-                ]
-            })
-            .collect();
-        write_table(f, &header.map(String::from), &rows)?;
+        self.table(f, &columns, |r| {
+            vec![
+                r.episodes.to_string(),
+                r.errors.to_string(),
+                pct(r, r.successes),
+                pct(r, r.collisions),
+                pct(r, r.timeouts),
+                pct(r, r.dead_cycles),
+                opt(r.mean_time_s, 1),
+                opt(r.mean_path_ratio, 3),
+                opt(r.mean_barn_score, 4),
+            ]
+        })?;
         // Why the failed episodes failed, in counts.
-        let mut header = vec!["navigator".to_string(), "suite".to_string(), "failed".to_string()];
-        header.extend(Failure::ALL.map(|c| c.name().to_string()));
-        let rows: Vec<Vec<String>> = self
-            .rows
-            .iter()
-            .map(|r| {
-                let mut cells = vec![r.label.clone(), r.suite.clone(), (r.ran() - r.successes).to_string()];
-                cells.extend(r.failures.map(|n| n.to_string()));
-                cells
-            })
-            .collect();
+        let columns: Vec<&str> = ["failed"].into_iter().chain(Failure::ALL.map(|c| c.name())).collect();
         writeln!(f)?;
-        write_table(f, &header, &rows)?;
+        self.table(f, &columns, |r| {
+            [(r.ran() - r.successes).to_string()]
+                .into_iter()
+                .chain(r.failures.map(|n| n.to_string()))
+                .collect()
+        })?;
         // How smoothly the wheels were commanded.
-        let header = ["navigator", "suite", "command change mm/s", "reversals /min"].map(String::from);
-        let rows: Vec<Vec<String>> = self
-            .rows
-            .iter()
-            .map(|r| {
-                vec![
-                    r.label.clone(),
-                    r.suite.clone(),
-                    opt(r.mean_command_change_mps.map(|v| 1000.0 * v), 2),
-                    opt(r.mean_reversals_per_min, 1),
-                ]
-            })
-            .collect();
         writeln!(f)?;
-        write_table(f, &header, &rows)?;
+        self.table(f, &["command change mm/s", "reversals /min"], |r| {
+            vec![opt(r.mean_command_change_mps.map(|v| 1000.0 * v), 2), opt(r.mean_reversals_per_min, 1)]
+        })?;
         // How the movers' hits came about, where there were any.
         if self.rows.iter().any(|r| r.hits.iter().sum::<usize>() > 0) {
-            let mut header = vec!["navigator".to_string(), "suite".to_string(), "mover hits".to_string()];
-            header.extend(HIT_CATEGORIES.map(|(_, name)| name.to_string()));
-            let rows: Vec<Vec<String>> = self
-                .rows
-                .iter()
-                .map(|r| {
-                    let mut cells =
-                        vec![r.label.clone(), r.suite.clone(), r.hits.iter().sum::<usize>().to_string()];
-                    cells.extend(r.hits.map(|n| n.to_string()));
-                    cells
-                })
-                .collect();
+            let columns: Vec<&str> =
+                ["mover hits"].into_iter().chain(HIT_CATEGORIES.map(|(_, name)| name)).collect();
             writeln!(f)?;
-            write_table(f, &header, &rows)?;
+            self.table(f, &columns, |r| {
+                [r.hits.iter().sum::<usize>().to_string()]
+                    .into_iter()
+                    .chain(r.hits.map(|n| n.to_string()))
+                    .collect()
+            })?;
         }
         Ok(())
     }
