@@ -106,9 +106,9 @@ fn paired_step_overhead() {
     const STEPS: usize = 500;
     println!("\npaired rounds (median of {ROUNDS}, {STEPS} steps each): full step / bare Rapier step");
     for (name, world) in worlds() {
-        // The default re-anchors the wheel joints every step; the second row leaves them alone
-        // while they lag the heading by at most 1 mrad (`SimConfig::wheel_axes_tolerance`).
-        for (label, tolerance) in [("", None), (", wheel axes within 1 mrad", Some(1e-3))] {
+        // The default leaves the wheel joints alone while they lag the heading by at most 1 mrad
+        // (`SimConfig::wheel_axes_tolerance`); the second row re-anchors them every step.
+        for (label, tolerance) in [("", 1e-3), (", exact wheel axes (re-anchored every step)", 0.0)] {
             let config = SimConfig { wheel_axes_tolerance: tolerance, ..endless() };
             let warm = || {
                 let mut sim = Simulation::new(&world, config.clone()).unwrap();

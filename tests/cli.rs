@@ -120,7 +120,7 @@ fn the_wheel_axes_tolerance_reaches_the_simulation_and_a_bad_one_is_refused() {
         let json: serde_json::Value = serde_json::from_str(&out).unwrap();
         json["path_length_m"].as_f64().unwrap()
     };
-    let (exact, lazy) = (run(&[]), run(&["--wheel-axes-tolerance", "0.001"]));
+    let (exact, lazy) = (run(&["--wheel-axes-tolerance", "0"]), run(&[]));
     // 30 s of driving: the same path within 1 mm a metre, but not the same to the bit.
     assert!(exact > 2.0 && (lazy / exact - 1.0).abs() < 1e-3 && lazy != exact, "{exact} vs {lazy}");
     let (ok, _, err) = nfnav(&["run", world.to_str().unwrap(), "--wheel-axes-tolerance", "-0.1"], "");

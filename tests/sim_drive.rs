@@ -211,7 +211,7 @@ fn the_wheel_axes_follow_the_heading_within_their_tolerance() {
     use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
     let world = support::world("complex_static");
     let wrapped = |a: f64| a.sin().atan2(a.cos());
-    let run = |tolerance: Option<f64>| {
+    let run = |tolerance: f64| {
         let config = SimConfig { wheel_axes_tolerance: tolerance, ..SimConfig::default() };
         let mut sim = Simulation::new(&world, config).unwrap();
         let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
@@ -242,8 +242,8 @@ fn the_wheel_axes_follow_the_heading_within_their_tolerance() {
         }
         (sim.outcome().cloned().expect("finished"), anchorings, steps, largest_lag)
     };
-    let (exact, exact_anchorings, exact_steps, exact_lag) = run(None);
-    let (lazy, lazy_anchorings, lazy_steps, lazy_lag) = run(Some(1e-3));
+    let (exact, exact_anchorings, exact_steps, exact_lag) = run(0.0);
+    let (lazy, lazy_anchorings, lazy_steps, lazy_lag) = run(1e-3);
     assert!(exact.reached && lazy.reached, "{exact:?}\n{lazy:?}");
     assert!(exact_anchorings * 100 >= exact_steps * 99, "{exact_anchorings} of {exact_steps} steps");
     assert!(exact_lag < 1e-6, "{exact_lag} rad");
@@ -259,7 +259,7 @@ fn the_wheel_axes_follow_the_heading_within_their_tolerance() {
 fn a_negative_wheel_axes_tolerance_is_refused() {
     let world = open_world("");
     for bad in [-1e-3, f64::NAN, f64::INFINITY] {
-        let config = SimConfig { wheel_axes_tolerance: Some(bad), ..SimConfig::default() };
+        let config = SimConfig { wheel_axes_tolerance: bad, ..SimConfig::default() };
         let err = Simulation::new(&world, config).err().expect("refused");
         assert!(err.to_string().contains("wheel axes' tolerance"), "{err}");
     }

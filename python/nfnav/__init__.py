@@ -90,8 +90,8 @@ class NavEnv(gym.Env):
         physics_dt: the physics step, s (0.01: ten per 0.1 s period, as every figure of the
             crate; larger is faster and coarser).
         wheel_axes_tolerance: re-anchor the wheel joints only when they lag the heading by more
-            than this, rad (``nfnav run --wheel-axes-tolerance``: faster, slightly different
-            trajectories); None re-anchors every step.
+            than this, rad (``nfnav run --wheel-axes-tolerance``); 0 re-anchors every step
+            (exact axes, slower, slightly different trajectories).
         reward_progress, reward_contact, reward_reach, reward_time: the reward's weights.
         render_mode: ``"rgb_array"`` (a raster of the world) or ``"rerun"`` (records each
             episode to ``rrd``, where nfnav is built with Rerun).
@@ -109,7 +109,7 @@ class NavEnv(gym.Env):
         expert: Optional[str] = None,
         time_limit: Optional[float] = None,
         physics_dt: float = 0.01,
-        wheel_axes_tolerance: Optional[float] = None,
+        wheel_axes_tolerance: float = 0.001,
         reward_progress: float = 10.0,
         reward_contact: float = 10.0,
         reward_reach: float = 10.0,
@@ -228,7 +228,7 @@ class VectorNavEnv(VectorEnv):
         expert: Optional[str] = None,
         time_limit: Optional[float] = None,
         physics_dt: float = 0.01,
-        wheel_axes_tolerance: Optional[float] = None,
+        wheel_axes_tolerance: float = 0.001,
         reward_progress: float = 10.0,
         reward_contact: float = 10.0,
         reward_reach: float = 10.0,

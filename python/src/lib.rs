@@ -45,7 +45,7 @@ fn config(
     action: &str,
     expert: Option<String>,
     time_limit: Option<f64>,
-    physics: (f64, Option<f64>),
+    physics: (f64, f64),
     reward: (f64, f64, f64, f64),
     keep_trail: bool,
 ) -> Result<Config, EnvError> {
@@ -142,7 +142,7 @@ struct CoreEnv {
 impl CoreEnv {
     #[new]
     #[pyo3(signature = (world=None, suite=None, noise=None, action="accelerations", expert=None,
-        time_limit=None, physics_dt=0.01, wheel_axes_tolerance=None, reward_progress=10.0,
+        time_limit=None, physics_dt=0.01, wheel_axes_tolerance=0.001, reward_progress=10.0,
         reward_contact=10.0, reward_reach=10.0, reward_time=0.1, keep_trail=false, rrd=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -153,7 +153,7 @@ impl CoreEnv {
         expert: Option<String>,
         time_limit: Option<f64>,
         physics_dt: f64,
-        wheel_axes_tolerance: Option<f64>,
+        wheel_axes_tolerance: f64,
         reward_progress: f64,
         reward_contact: f64,
         reward_reach: f64,
@@ -365,7 +365,7 @@ type VecStep<'py> = (
 impl CoreVecEnv {
     #[new]
     #[pyo3(signature = (num_envs, world=None, suite=None, noise=None, action="accelerations",
-        expert=None, time_limit=None, physics_dt=0.01, wheel_axes_tolerance=None,
+        expert=None, time_limit=None, physics_dt=0.01, wheel_axes_tolerance=0.001,
         reward_progress=10.0, reward_contact=10.0, reward_reach=10.0, reward_time=0.1))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -377,7 +377,7 @@ impl CoreVecEnv {
         expert: Option<String>,
         time_limit: Option<f64>,
         physics_dt: f64,
-        wheel_axes_tolerance: Option<f64>,
+        wheel_axes_tolerance: f64,
         reward_progress: f64,
         reward_contact: f64,
         reward_reach: f64,

@@ -7,7 +7,7 @@ use neurofuzzy_nav::nav::{MemoryConfig, NavigatorConfig, WheelSpeedModel};
 use neurofuzzy_nav::robot::Driver;
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{DEFAULT_WHEEL_AXES_TOLERANCE, DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
 use neurofuzzy_nav::world::World;
 
 use super::choice::ControllerArgs;
@@ -58,10 +58,10 @@ pub struct NavArgs {
     #[arg(long, value_name = "K", default_value_t = 1.0)]
     pub noise_scale: f64,
     /// Re-anchor the wheel joints only when the wheel targets change or the heading has turned
-    /// more than this since (rad, e.g. 0.001): a faster step, slightly different trajectories.
-    /// Default: every step.
-    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
-    pub wheel_axes_tolerance: Option<f64>,
+    /// more than this since (rad): the axes lag the heading by at most this. `0`: re-anchored
+    /// every step (exact axes, a slower step, slightly different trajectories).
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true, default_value_t = DEFAULT_WHEEL_AXES_TOLERANCE)]
+    pub wheel_axes_tolerance: f64,
 }
 
 impl NavArgs {
@@ -117,15 +117,17 @@ impl NavArgs {
             (Some(n), 1.0) => label += &format!(", noise {}", stem(n)),
             (Some(n), k) => label += &format!(", noise {} x{k}", stem(n)),
         }
-        if let Some(t) = self.wheel_axes_tolerance {
-            label += &format!(", wheel axes within {t} rad");
+        match self.wheel_axes_tolerance {
+            t if t == DEFAULT_WHEEL_AXES_TOLERANCE => {}
+            0.0 => label += ", exact wheel axes",
+            t => label += &format!(", wheel axes within {t} rad"),
         }
         label
     }
 
     /// Every setting, for the records of a benchmark.
     pub fn settings(&self) -> serde_json::Value {
-        let mut settings = serde_json::json!({
+        serde_json::json!({
             "controller": self.controller,
             "controller_config": self.controller_config,
             "without": self.without,
@@ -140,12 +142,8 @@ impl NavArgs {
             "time_limit": self.time_limit,
             "noise": self.noise,
             "noise_scale": self.noise_scale,
-        });
-        // Only when set, so that records of the default settings stay as they were.
-        if let Some(t) = self.wheel_axes_tolerance {
-            settings["wheel_axes_tolerance"] = t.into();
-        }
-        settings
+            "wheel_axes_tolerance": self.wheel_axes_tolerance,
+        })
     }
 
     /// The simulation's settings (the seed left at its default).

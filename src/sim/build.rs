@@ -104,7 +104,8 @@ impl Simulation {
         if !(dt.is_finite() && dt > 0.0 && period.is_finite() && period >= dt * 0.999) {
             return Err(SimError::Timing { dt, period });
         }
-        if let Some(tolerance) = config.wheel_axes_tolerance.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        let tolerance = config.wheel_axes_tolerance;
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(SimError::WheelAxesTolerance(tolerance));
         }
         let mut physics = PhysicsWorld::new();
@@ -114,7 +115,7 @@ impl Simulation {
         let movers = add_movers(&mut physics, world)?;
         let target_body = add_target(&mut physics, world);
         let (chassis, robot_collider, drive) =
-            add_robot(&mut physics, world, &config.robot, config.wheel_axes_tolerance);
+            add_robot(&mut physics, world, &config.robot, (tolerance > 0.0).then_some(tolerance));
 
         // The scale is checked as the levels it multiplies are.
         let scale = noise::check_non_negative(config.noise_scale).map_err(|message| NoiseError {

@@ -52,6 +52,9 @@ const TARGET: Group = Group::GROUP_3;
 const TAG_OBSTACLE: u128 = 1 << 64;
 const TAG_MOVER: u128 = 2 << 64;
 
+/// How far the wheel axes may lag the heading by default, rad ([`SimConfig::wheel_axes_tolerance`]).
+pub const DEFAULT_WHEEL_AXES_TOLERANCE: f64 = 1e-3;
+
 /// Simulation settings. The paper gives neither a control period nor a physics step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimConfig {
@@ -79,15 +82,14 @@ pub struct SimConfig {
     /// Seed of the sensors' random errors. The same world, settings and seed give the same
     /// trajectory, bit for bit. Default 0.
     pub seed: u64,
-    /// How far the wheel joints' axes may lag the chassis heading, rad. `None` (default): the
-    /// joints are re-anchored at the mid-step heading every step, as every figure of this crate
-    /// is measured. `Some(t)`: only when the wheel targets change or the heading has turned more
-    /// than `t` since they were anchored. That spares Rapier most of its per-step joint rebuild
-    /// (with `1e-3` the step's cost over Rapier's bare step falls from about 1.3 × to about
-    /// 1.1–1.2 × in the benchmark worlds) and changes trajectories: slightly for the paper's
-    /// navigator (episode times 0.00 s apart at the median, 3.1 s at most, in 142 episodes),
-    /// while the robust navigator's discrete decisions fork them (README, Speed).
-    pub wheel_axes_tolerance: Option<f64>,
+    /// How far the wheel joints' axes may lag the chassis heading, rad. Default
+    /// [`DEFAULT_WHEEL_AXES_TOLERANCE`] (1 mrad): the joints are re-anchored only when the wheel
+    /// targets change or the heading has turned more than this since they were anchored, which
+    /// spares Rapier most of its per-step joint rebuild (the step's cost over Rapier's bare step
+    /// falls from about 1.3 × to about 1.1–1.2 × in the benchmark worlds). `0`: re-anchored at
+    /// the mid-step heading every step, the axes exact (docs/speed.md says what each costs and
+    /// how far trajectories move between the two).
+    pub wheel_axes_tolerance: f64,
 }
 
 impl Default for SimConfig {
@@ -103,7 +105,7 @@ impl Default for SimConfig {
             noise: None,
             noise_scale: 1.0,
             seed: 0,
-            wheel_axes_tolerance: None,
+            wheel_axes_tolerance: DEFAULT_WHEEL_AXES_TOLERANCE,
         }
     }
 }
