@@ -271,18 +271,22 @@ impl EchoMap {
             (((hi.x - lo.x) / c).ceil().max(1.0) as usize, ((hi.y - lo.y) / c).ceil().max(1.0) as usize);
         let mut grid = OccupancyGrid::new(lo, c, nx, ny);
         let reach = (inflate / c).ceil() as i64;
+        // Blocked round an obstacle cell: the cells whose centre is within `inflate` of its
+        // centre, the same disc for every obstacle.
+        let disc: Vec<(i64, i64)> = (-reach..=reach)
+            .flat_map(|dj| (-reach..=reach).map(move |di| (di, dj)))
+            .filter(|&(di, dj)| ((di * di + dj * dj) as f64).sqrt() * c <= inflate)
+            .collect();
+        let (nx_i, ny_i) = (nx as i64, ny as i64);
         for p in self.obstacles() {
             let (ci, cj) = (((p.x - lo.x) / c).floor() as i64, ((p.y - lo.y) / c).floor() as i64);
-            for dj in -reach..=reach {
-                for di in -reach..=reach {
-                    let (i, j) = (ci + di, cj + dj);
-                    if i < 0 || j < 0 || i >= nx as i64 || j >= ny as i64 {
-                        continue;
-                    }
-                    // Blocked when the cell's centre is within `inflate` of the obstacle cell's.
-                    if ((di * di + dj * dj) as f64).sqrt() * c <= inflate {
-                        grid.blocked[j as usize * nx + i as usize] = true;
-                    }
+            if ci < -reach || cj < -reach || ci >= nx_i + reach || cj >= ny_i + reach {
+                continue;
+            }
+            for &(di, dj) in &disc {
+                let (i, j) = (ci + di, cj + dj);
+                if i >= 0 && j >= 0 && i < nx_i && j < ny_i {
+                    grid.blocked[j as usize * nx + i as usize] = true;
                 }
             }
         }

@@ -132,61 +132,85 @@ impl OccupancyGrid {
     /// Lazy Theta* from `start` (any point) to the first cell whose centre lies in the disc of
     /// `radius` around `target`.
     pub fn search(mut self, start: Point, target: Point, radius: f64) -> Result<Plan, PlanError> {
-        let n = self.nx * self.ny;
+        self.search_with(&mut SearchScratch::default(), start, target, radius)
+    }
+
+    /// [`OccupancyGrid::search`] on this grid (left as it was), with the search's bookkeeping in
+    /// `scratch`: a navigator that plans every second reuses it instead of allocating and
+    /// clearing four arrays of the grid's size for each plan (most of a plan's cost when the
+    /// way is short and the grid large).
+    pub fn search_with(
+        &mut self,
+        scratch: &mut SearchScratch,
+        start: Point,
+        target: Point,
+        radius: f64,
+    ) -> Result<Plan, PlanError> {
         let (si, sj) = self.cell_floor(start.x, start.y);
         let start_cell = sj * self.nx + si;
         // The robot's start is valid (clear of obstacles by its radius); its cell's centre may
         // still be a little too close. The start itself is where the path begins.
-        self.blocked[start_cell] = false;
+        let was_blocked = std::mem::replace(&mut self.blocked[start_cell], false);
+        let plan = self.lazy_theta(scratch, start_cell, start, target, radius);
+        self.blocked[start_cell] = was_blocked;
+        plan
+    }
+
+    fn lazy_theta(
+        &self,
+        scratch: &mut SearchScratch,
+        start_cell: usize,
+        start: Point,
+        target: Point,
+        radius: f64,
+    ) -> Result<Plan, PlanError> {
+        let n = self.nx * self.ny;
+        scratch.reset(n + 1);
         // Node n is the start point itself; nodes below n are cells.
-        let pos = |k: usize, g: &OccupancyGrid| if k == n { start } else { g.centre(k) };
+        let pos = |k: usize| if k == n { start } else { self.centre(k) };
         let h = |p: Point| (p.distance(target) - radius).max(0.0);
-        let mut g = vec![f64::INFINITY; n + 1];
-        let mut parent = vec![usize::MAX; n + 1];
-        let mut closed = vec![false; n];
-        g[n] = 0.0;
-        g[start_cell] = start.distance(self.centre(start_cell));
-        parent[start_cell] = n;
-        let mut open = BinaryHeap::new();
-        open.push(Open { f: g[start_cell] + h(self.centre(start_cell)), node: start_cell });
+        let s = scratch;
+        s.set(n, 0.0, usize::MAX);
+        s.set(start_cell, start.distance(self.centre(start_cell)), n);
+        s.open.push(Open { f: s.g(start_cell) + h(self.centre(start_cell)), node: start_cell });
         let in_goal = |p: Point| p.distance(target) <= radius;
         if in_goal(start) {
             return Ok(Plan { points: vec![start], length: 0.0, resolution: self.res });
         }
-        while let Some(Open { node: s, .. }) = open.pop() {
-            if closed[s] {
+        while let Some(Open { node: c, .. }) = s.open.pop() {
+            if s.closed(c) {
                 continue;
             }
-            let here = self.centre(s);
+            let here = self.centre(c);
             // Lazy Theta*: the parent was assumed visible; if not, take the best closed
             // neighbour instead.
-            if !self.line_of_sight(pos(parent[s], &self), here) {
-                let (mut best, mut best_g) = (parent[s], f64::INFINITY);
-                for t in self.neighbours(s) {
-                    if closed[t] {
-                        let cand = g[t] + self.centre(t).distance(here);
+            if !self.line_of_sight(pos(s.parent(c)), here) {
+                let (mut best, mut best_g) = (s.parent(c), f64::INFINITY);
+                for t in self.neighbours(c) {
+                    if s.closed(t) {
+                        let cand = s.g(t) + self.centre(t).distance(here);
                         if cand < best_g {
                             (best, best_g) = (t, cand);
                         }
                     }
                 }
-                (parent[s], g[s]) = (best, best_g);
+                s.set(c, best_g, best);
             }
-            closed[s] = true;
+            s.close(c);
             if in_goal(here) {
-                return Ok(self.trace(s, &parent, n, start, target, radius));
+                return Ok(self.trace(c, |k| s.parent(k), n, start, target, radius));
             }
-            let (p, gp) = (parent[s], g[parent[s]]);
-            let from = pos(p, &self);
-            for t in self.neighbours(s) {
-                if closed[t] || self.blocked[t] {
+            let p = s.parent(c);
+            let (gp, from) = (s.g(p), pos(p));
+            for t in self.neighbours(c) {
+                if s.closed(t) || self.blocked[t] {
                     continue;
                 }
-                let c = self.centre(t);
-                let cand = gp + from.distance(c);
-                if cand < g[t] {
-                    (g[t], parent[t]) = (cand, p);
-                    open.push(Open { f: cand + h(c), node: t });
+                let centre = self.centre(t);
+                let cand = gp + from.distance(centre);
+                if cand < s.g(t) {
+                    s.set(t, cand, p);
+                    s.open.push(Open { f: cand + h(centre), node: t });
                 }
             }
         }
@@ -207,7 +231,7 @@ impl OccupancyGrid {
     fn trace(
         &self,
         goal: usize,
-        parent: &[usize],
+        parent: impl Fn(usize) -> usize,
         start_node: usize,
         start: Point,
         target: Point,
@@ -216,7 +240,7 @@ impl OccupancyGrid {
         let mut points = vec![self.centre(goal)];
         let mut k = goal;
         while k != start_node {
-            k = parent[k];
+            k = parent(k);
             points.push(if k == start_node { start } else { self.centre(k) });
         }
         points.reverse();
@@ -251,8 +275,56 @@ fn enter_disc(a: Point, b: Point, c: Point, r: f64) -> Point {
     a.lerp(b, t)
 }
 
+/// The bookkeeping of a search, kept between searches: a node's cost, parent and closed flag hold
+/// only when its stamp is the current search's, so a new search starts in O(1), not O(cells).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SearchScratch {
+    g: Vec<f64>,
+    parent: Vec<usize>,
+    /// The search that last set the node's cost (closed: the negated search).
+    stamp: Vec<i64>,
+    search: i64,
+    open: BinaryHeap<Open>,
+}
+
+impl SearchScratch {
+    fn reset(&mut self, nodes: usize) {
+        if self.stamp.len() < nodes {
+            self.g.resize(nodes, f64::INFINITY);
+            self.parent.resize(nodes, usize::MAX);
+            self.stamp.resize(nodes, 0);
+        }
+        self.search += 1;
+        self.open.clear();
+    }
+    fn fresh(&self, k: usize) -> bool {
+        self.stamp[k] == self.search || self.stamp[k] == -self.search
+    }
+    fn g(&self, k: usize) -> f64 {
+        if self.fresh(k) { self.g[k] } else { f64::INFINITY }
+    }
+    fn parent(&self, k: usize) -> usize {
+        if self.fresh(k) { self.parent[k] } else { usize::MAX }
+    }
+    fn closed(&self, k: usize) -> bool {
+        self.stamp[k] == -self.search
+    }
+    fn set(&mut self, k: usize, g: f64, parent: usize) {
+        (self.g[k], self.parent[k]) = (g, parent);
+        if !self.fresh(k) {
+            self.stamp[k] = self.search;
+        }
+    }
+    fn close(&mut self, k: usize) {
+        if !self.fresh(k) {
+            (self.g[k], self.parent[k]) = (f64::INFINITY, usize::MAX);
+        }
+        self.stamp[k] = -self.search;
+    }
+}
+
 /// An open-list entry, ordered so the heap pops the smallest `f` first.
-#[derive(PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 struct Open {
     f: f64,
     node: usize,
@@ -269,5 +341,44 @@ impl Ord for Open {
 impl PartialOrd for Open {
     fn partial_cmp(&self, other: &Self) -> Option<CmpOrdering> {
         Some(self.cmp(other))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A grid with a wall across the middle and a gap at one end.
+    fn walled(gap_at_top: bool) -> OccupancyGrid {
+        let mut g = OccupancyGrid::new(Point::new(0.0, 0.0), 0.1, 40, 30);
+        for j in 0..30 {
+            let gap = if gap_at_top { j >= 26 } else { j < 4 };
+            if !gap {
+                g.blocked[j * 40 + 20] = true;
+            }
+        }
+        g
+    }
+
+    #[test]
+    fn a_reused_scratch_finds_the_plans_of_fresh_searches_and_leaves_the_grid_as_it_was() {
+        let (a, b) = (Point::new(0.5, 1.5), Point::new(3.5, 1.5));
+        let mut scratch = SearchScratch::default();
+        for gap_at_top in [true, false, true] {
+            let fresh = walled(gap_at_top).search(a, b, 0.2).unwrap();
+            let mut grid = walled(gap_at_top);
+            // The start's cell blocked: the search frees it for itself, and only for itself.
+            let start_cell = 15 * 40 + 5;
+            grid.blocked[start_cell] = true;
+            let reused = grid.search_with(&mut scratch, a, b, 0.2).unwrap();
+            assert_eq!(reused, fresh);
+            assert!(grid.blocked[start_cell]);
+            // Round the wall's end: up for the gap at the top, down for the one at the bottom.
+            let turn = reused.points[1];
+            assert!(if gap_at_top { turn.y > 2.5 } else { turn.y < 0.5 }, "{turn:?}");
+        }
+        let mut closed = walled(true);
+        (26..30).for_each(|j| closed.blocked[j * 40 + 20] = true);
+        assert_eq!(closed.search_with(&mut scratch, a, b, 0.2), Err(PlanError::NoPath));
     }
 }

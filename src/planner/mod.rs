@@ -11,7 +11,7 @@
 
 mod grid;
 
-pub(crate) use grid::OccupancyGrid;
+pub(crate) use grid::{OccupancyGrid, SearchScratch};
 
 use crate::geometry::Point;
 use crate::robot::ROBOT_RADIUS;

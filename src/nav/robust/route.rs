@@ -77,6 +77,8 @@ pub struct Route {
     path: Vec<Point>,
     /// The grid of the latest plan, to keep the point ahead in sight.
     grid: Option<crate::planner::OccupancyGrid>,
+    /// The searches' bookkeeping, reused from plan to plan.
+    scratch: crate::planner::SearchScratch,
     planned_at: f64,
     /// The margin the way in `path` was planned with.
     path_margin: f64,
@@ -190,19 +192,20 @@ impl Route {
     /// A way from `here` on the map's echoes inflated by the robot's radius and `margin`, and
     /// its length (`None`: no way), with the grid it was planned on.
     fn plan(
-        &self,
+        &mut self,
         map: &EchoMap,
         here: Point,
         target: Point,
         margin: f64,
     ) -> (Option<Way>, crate::planner::OccupancyGrid) {
         let inflate = ROBOT_RADIUS + margin;
-        let grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
+        let mut grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
         // The robot may stand within the inflation of an echo: the way starts by leaving it
         // for the nearest free cell (away from the echo), not through it.
         let start = if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
+        let radius = self.goal_radius(map);
         let way = start.and_then(|s| {
-            let plan = grid.clone().search(s, target, self.goal_radius(map)).ok()?;
+            let plan = grid.search_with(&mut self.scratch, s, target, radius).ok()?;
             Some(if s == here {
                 Way { points: plan.points, length: plan.length }
             } else {
