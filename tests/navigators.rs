@@ -5,7 +5,7 @@
 
 mod support;
 
-use neurofuzzy_nav::baselines::bug2::{Bug2, Bug2Config};
+use neurofuzzy_nav::baselines::bug2;
 use neurofuzzy_nav::bench::generate::{self, Kind};
 use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::geometry::Point;
@@ -128,36 +128,98 @@ fn bug2_solves_a_maze_of_the_maze_suite() {
     assert_reached_safely("bug2", &maze);
 }
 
+/// An open world (no walls round it) with the robot at (1, 3) facing +x and the target at
+/// (7, 3.2): the M-line crosses x = 4 at (4, 3.1). `obstacles` is RON.
+fn open_world(name: &str, obstacles: &str) -> World {
+    world_from(&format!(
+        r#"World(name: "{name}", robot: (position: (1.0, 3.0), heading_deg: 0.0),
+        target: Fixed((7.0, 3.2)), time_limit: 600.0, reach_radius: 0.2, obstacles: [{obstacles}])"#
+    ))
+}
+
+/// Where the M-line of [`open_world`] crosses x = 4, and its direction.
+fn m_line_at_4() -> (Point, f64) {
+    (Point::new(4.0, 3.1), 0.2f64.atan2(6.0))
+}
+
+/// Runs Bug2 in `world`: `None` if it reached the target untouched (within the reach radius at
+/// the end), else why not.
+fn bug2_fails(world: &World) -> Option<String> {
+    let (o, path, target) = drive("bug2", world);
+    let end = *path.last().unwrap();
+    let arrived = o.reached && end.distance(target) <= world.reach_radius + 0.01;
+    (!arrived || o.collisions > 0).then(|| format!("{}: {}", world.name, o.summary()))
+}
+
+#[test]
+fn bug2_gets_round_a_2_5_m_wall_across_the_middle_of_the_m_line() {
+    // The world of the report: one 2.5 m wall (0.2 m thick) centred at (4, 3), across the line
+    // from (1, 3) to (7, 3.2).
+    let w = open_world("wall_2_5", "Polyline(points: [(4.0, 1.75), (4.0, 4.25)], thickness: 0.2)");
+    assert_reached_safely("bug2", &w);
+}
+
 /// Bug2 is complete in static worlds (Lumelsky & Stepanov): a wall across the M-line is got
-/// round whatever its length and angle and wherever the line crosses it. Where the line is met
-/// again the target is often beside or behind the robot, out of the sonars' view; Bug2 turns
-/// to look before it leaves (without that, most of these walls ended in a false
-/// "unreachable": 58 of 90 in a wider sweep of lengths, angles and crossing points).
+/// round whatever its length and angle and wherever the line crosses it. Walls 0.5, 1, 2.5 and
+/// 5 m long (0.2 m thick) at 0° (along the line, met end on), 30°, 60°, 90° and 135° to the
+/// M-line, crossed at the middle and a tenth of the length from either end; those that would
+/// come within 0.6 m of the start or the target are left out.
 #[test]
 fn bug2_gets_round_a_wall_of_any_length_and_angle() {
-    let mut failed = Vec::new();
-    for length in [0.5, 1.4, 2.5, 5.0] {
-        for angle_deg in [30.0f64, 60.0, 90.0, 135.0] {
-            for offset in [0.0, 0.3, -0.3] {
-                // The M-line runs from (1, 3) to (7, 3.2); it crosses the wall `offset` of the
-                // wall's length from its centre.
-                let dir = Point::from_angle(angle_deg.to_radians());
-                let centre = Point::new(4.0, 3.1) + dir * (offset * length);
+    let (cross, line) = m_line_at_4();
+    let (start, target) = (Point::new(1.0, 3.0), Point::new(7.0, 3.2));
+    let (mut failed, mut ran) = (Vec::new(), 0);
+    for length in [0.5, 1.0, 2.5, 5.0] {
+        for angle_deg in [0.0f64, 30.0, 60.0, 90.0, 135.0] {
+            for offset in [0.0, 0.4, -0.4] {
+                let dir = Point::from_angle(line + angle_deg.to_radians());
+                let centre = cross + dir * (offset * length);
                 let (a, b) = (centre - dir * (length / 2.0), centre + dir * (length / 2.0));
-                let w = world_from(&format!(
-                    r#"World(name: "wall", robot: (position: (1.0, 3.0), heading_deg: 0.0),
-                    target: Fixed((7.0, 3.2)), time_limit: 600.0, reach_radius: 0.2,
-                    obstacles: [Polyline(points: [({:?}, {:?}), ({:?}, {:?})], thickness: 0.2)])"#,
-                    a.x, a.y, b.x, b.y
-                ));
-                let (o, _, _) = drive("bug2", &w);
-                if !o.reached || o.collisions > 0 {
-                    failed.push(format!("{length} m at {angle_deg}°, offset {offset}: {}", o.summary()));
+                if start.distance_to_segment(a, b) < 0.6 || target.distance_to_segment(a, b) < 0.6 {
+                    continue;
                 }
+                ran += 1;
+                let name = format!("wall_{length}m_{angle_deg}deg_{offset}");
+                let wall = format!(
+                    "Polyline(points: [({:?}, {:?}), ({:?}, {:?})], thickness: 0.2)",
+                    a.x, a.y, b.x, b.y
+                );
+                failed.extend(bug2_fails(&open_world(&name, &wall)));
             }
         }
     }
-    assert!(failed.is_empty(), "{} of 48 walls not got round:\n{}", failed.len(), failed.join("\n"));
+    assert_eq!(ran, 57, "walls run");
+    assert!(failed.is_empty(), "{} of {ran} walls not got round:\n{}", failed.len(), failed.join("\n"));
+}
+
+/// Clusters of cylinders across the M-line: followed round as one boundary where their gaps
+/// are too narrow to follow through, and left beyond them.
+#[test]
+fn bug2_gets_round_a_cluster_of_cylinders_across_the_m_line() {
+    let (cross, line) = m_line_at_4();
+    let mut failed = Vec::new();
+    // (columns, rows, radius, gap between cylinders, the cluster's angle to the M-line).
+    for (cols, rows, radius, gap, angle_deg) in
+        [(3, 3, 0.1, 0.05, 0.0), (2, 5, 0.075, 0.15, 20.0), (1, 5, 0.15, 0.3, 90.0), (4, 2, 0.1, 0.15, 60.0)]
+    {
+        let step = 2.0 * radius + gap;
+        let (u, v) = (
+            Point::from_angle(line + f64::to_radians(angle_deg)),
+            Point::from_angle(line + f64::to_radians(angle_deg + 90.0)),
+        );
+        let mut circles = Vec::new();
+        for i in 0..cols {
+            for j in 0..rows {
+                let p = cross
+                    + u * ((i as f64 - (cols - 1) as f64 / 2.0) * step)
+                    + v * ((j as f64 - (rows - 1) as f64 / 2.0) * step);
+                circles.push(format!("Circle(center: ({:?}, {:?}), radius: {radius:?})", p.x, p.y));
+            }
+        }
+        let name = format!("cluster_{cols}x{rows}_{radius}_{gap}_{angle_deg}deg");
+        failed.extend(bug2_fails(&open_world(&name, &circles.join(", "))));
+    }
+    assert!(failed.is_empty(), "{} clusters not got round:\n{}", failed.len(), failed.join("\n"));
 }
 
 #[test]
@@ -177,22 +239,40 @@ fn bug2_gets_round_the_cylinder_cluster() {
     assert_reached_safely("bug2", &w);
 }
 
+/// Runs Bug2 in `world` and says whether it ended saying the target is unreachable: the
+/// `bug2/mode` channel in the last period and the run's summary line (`nfnav run` prints it).
+fn bug2_says_unreachable(world: &World) -> (Outcome, bool) {
+    let mut bug2 = controllers::build(&Choice::named("bug2")).unwrap();
+    let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
+    let o = sim.run(&mut [&mut DriverPlugin(bug2.as_mut()) as &mut dyn Plugin]);
+    let mode = sim.telemetry().mode::<bug2::State>(&bug2::MODE);
+    let verdict = bug2.report().iter().any(|(what, v)| *what == "verdict" && v.contains("unreachable"));
+    assert_eq!(mode == Some(bug2::State::Unreachable), verdict, "the mode and the summary agree");
+    (o, verdict)
+}
+
 #[test]
 fn bug2_says_a_walled_in_target_is_unreachable_and_stops() {
-    let w = walled_in();
-    let mut bug2 = Bug2::new(Bug2Config::default());
-    let mut sim = Simulation::new(&w, SimConfig::default()).unwrap();
-    let o = sim.run(&mut [&mut DriverPlugin(&mut bug2) as &mut dyn Plugin]);
-    assert!(bug2.unreachable(), "{}", o.summary());
-    assert!(!o.reached);
-    assert_eq!(o.collisions, 0, "{:?}", o.contacts);
-    // It went round the box once and stopped, long before the time limit.
-    assert!(o.time_s < 0.8 * w.time_limit, "{}", o.time_s);
-    assert!(
-        o.path_length_m > 8.0,
-        "a lap of the 2 m box at a distance, and the way there: {}",
-        o.path_length_m
-    );
+    // A closed 2 m box round the target in a walled room, and a closed ring (an octagon, corners
+    // 1.2 m from the target) round the target in the open world.
+    let ring: Vec<String> = (0..=8)
+        .map(|k| Point::new(7.0, 3.2) + Point::from_angle(f64::from(k) * std::f64::consts::FRAC_PI_4) * 1.2)
+        .map(|p| format!("({:?}, {:?})", p.x, p.y))
+        .collect();
+    let ring = open_world("ring", &format!("Polyline(points: [{}], thickness: 0.2)", ring.join(", ")));
+    for (w, lap) in [(walled_in(), 8.0), (ring, 8.0)] {
+        let (o, unreachable) = bug2_says_unreachable(&w);
+        assert!(unreachable && !o.reached, "{}: {}", w.name, o.summary());
+        assert_eq!(o.collisions, 0, "{}: {:?}", w.name, o.contacts);
+        // It went round the wall once and stopped, long before the time limit.
+        assert!(o.time_s < 0.8 * w.time_limit, "{}: {}", w.name, o.time_s);
+        assert!(
+            o.path_length_m > lap,
+            "{}: a lap of the wall at a distance, and the way there: {}",
+            w.name,
+            o.path_length_m
+        );
+    }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! obstacle is hit (the hit point H), then round the obstacle's boundary in a fixed direction
 //! (here with the obstacle on the robot's right) until the M-line is met again nearer the target
 //! than H with the way to the target free (leave, back to the M-line), or H comes back (the
-//! target is unreachable: the robot stops and says so).
+//! target is unreachable: the robot stops and says so, and publishes it on [`MODE`]).
 //!
 //! Everything is by dead reckoning: the M-line runs from the start (the odometry origin) to
 //! where the target sensor put the target in the first period. Boundary following is a
@@ -19,6 +19,10 @@ use crate::nav::dead_reckoning::Odometer;
 use crate::robot::MAX_WHEEL_SPEED;
 use crate::robot::sonar::{ANGLES_DEG, MAX_RANGE, RING_RADIUS, Readings};
 use crate::robot::{Driver, RobotContext, WheelCommand};
+use crate::telemetry::{self, Channel};
+
+/// What Bug2 is doing each period, a mode ([`State`]).
+pub const MODE: Channel = Channel { name: "bug2/mode", label: "Bug2", unit: "", color: [150, 60, 200] };
 
 /// Settings of Bug2.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -105,6 +109,48 @@ pub enum Mode {
     },
     /// The hit point came back: the target cannot be reached.
     Unreachable,
+}
+
+impl Mode {
+    /// The mode without its data, as published on [`MODE`].
+    pub fn state(&self) -> State {
+        match self {
+            Mode::ToGoal => State::ToGoal,
+            Mode::Follow(_) => State::Following,
+            Mode::Facing { .. } => State::Facing,
+            Mode::Resuming { .. } => State::Resuming,
+            Mode::Unreachable => State::Unreachable,
+        }
+    }
+}
+
+/// What Bug2 is doing, without the boundary's data: the states of the [`MODE`] channel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Along the M-line.
+    ToGoal,
+    /// Round a boundary.
+    Following,
+    /// Turning to face the target at a leave point.
+    Facing,
+    /// Turning back to the boundary after a refused leave.
+    Resuming,
+    /// The hit point came back: the target is unreachable (the episode stops).
+    Unreachable,
+}
+
+impl telemetry::Mode for State {
+    const STATES: &'static [Self] =
+        &[State::ToGoal, State::Following, State::Facing, State::Resuming, State::Unreachable];
+    fn name(self) -> &'static str {
+        match self {
+            State::ToGoal => "to goal",
+            State::Following => "following",
+            State::Facing => "facing",
+            State::Resuming => "resuming",
+            State::Unreachable => "unreachable",
+        }
+    }
 }
 
 /// Within this of the target's bearing (or of the heading to resume) a turn on the spot is
@@ -282,6 +328,7 @@ impl Driver for Bug2 {
         let (pose, target) = self.odometer.update(&s, ctx.control_period);
         let (v, w) = self.decide(pose.position, pose.heading, target, &s.sonar);
         *ctx.command = WheelCommand::from_motion(v, w);
+        ctx.telemetry.set_mode(&MODE, self.mode.state());
         if self.unreachable() {
             // It has given up: the episode ends here.
             *ctx.stop = true;
