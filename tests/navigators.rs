@@ -223,6 +223,16 @@ fn bug2_gets_round_a_cluster_of_cylinders_across_the_m_line() {
 }
 
 #[test]
+fn bug2_rounds_the_corner_where_its_wall_ends_whatever_is_ahead_on_the_left() {
+    // BARN world 114: following a cylinder on its right, Bug2 met the next one ahead on the
+    // left just where the first ended. Turning left for it (anything ahead before the corner)
+    // made the gap between them a wall: the robot went round the whole room, back to its hit
+    // point, and said "unreachable" after 327 s. The right-hand rule rounds the corner first.
+    let w = World::load(&repo("worlds/barn/world_114.ron")).unwrap();
+    assert_reached_safely("bug2", &w);
+}
+
+#[test]
 fn bug2_passing_its_hit_point_the_other_way_is_not_a_loop() {
     // Maze 13 of the maze suite: after its second hit Bug2 came back near that hit point, and
     // when any return within 0.3 m counted as the boundary coming back, the run ended

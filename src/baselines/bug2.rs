@@ -6,10 +6,11 @@
 //!
 //! Everything is by dead reckoning: the M-line runs from the start (the odometry origin) to
 //! where the target sensor put the target in the first period. Boundary following is a
-//! proportional controller on the right sonars' perpendicular distance to the wall, turning
-//! left on the spot when something is ahead and arcing right round a corner when the wall
-//! ends. The references leave the on-the-line tolerance and the wall distance open; ours are in
-//! [`Bug2Config`].
+//! proportional controller on the right sonars' perpendicular distance to the wall, in the
+//! right-hand rule's order: where the wall ends it arcs right round the corner (even with
+//! something ahead on the left: that is the next obstacle, not this one's boundary), else it
+//! turns left on the spot when something is ahead. The references leave the on-the-line
+//! tolerance and the wall distance open; ours are in [`Bug2Config`].
 
 use serde::{Deserialize, Serialize};
 
@@ -83,6 +84,9 @@ pub struct Boundary {
     /// back only when it is reached again going the same way round, not when the boundary
     /// passes it the other way (down the other side of a corridor).
     pub departure: Option<f64>,
+    /// A wall has been on the robot's right since the hit: where it ends, the corner is
+    /// rounded even if something is ahead on the left.
+    pub wall_seen: bool,
 }
 
 /// What Bug2 is doing.
@@ -249,6 +253,7 @@ impl Bug2 {
                         travelled: 0.0,
                         tried_here: false,
                         departure: None,
+                        wall_seen: false,
                     });
                     return (0.0, MAX_TURN_RATE * 0.5);
                 }
@@ -304,12 +309,23 @@ impl Bug2 {
                     self.mode = Mode::Unreachable;
                     return (0.0, 0.0);
                 }
+                let wall = Self::right_wall(sonar);
+                let ends = wall.is_infinite() || wall > 2.0 * c.wall_distance;
+                let ahead_right = sonar[3].min(sonar[4]);
+                if !ends && !b.wall_seen {
+                    b.wall_seen = true;
+                    self.mode = Mode::Follow(b);
+                }
+                if ends && b.wall_seen && ahead_right >= c.hit_distance {
+                    // The wall ends: round the corner to the right, whatever is ahead on the
+                    // left (the right-hand rule: right before straight before left).
+                    return (c.follow_speed, -c.follow_speed / c.corner_radius);
+                }
                 if front < c.hit_distance {
                     // Something ahead: turn left on the spot, keeping it on the right.
                     return (0.0, MAX_TURN_RATE * 0.5);
                 }
-                let wall = Self::right_wall(sonar);
-                if wall.is_infinite() || wall > 2.0 * c.wall_distance {
+                if ends {
                     // The wall ends: round the corner to the right.
                     return (c.follow_speed, -c.follow_speed / c.corner_radius);
                 }
@@ -376,6 +392,35 @@ mod tests {
             bug.decide(Point::new(p.0, p.1), 0.0, goal, &side);
         }
         assert!(bug.unreachable());
+    }
+
+    /// Where the wall on the right ends, the corner is rounded even with something ahead on
+    /// the left (right before straight before left); before any wall has been on the right
+    /// (just after the hit), something ahead is turned away from.
+    #[test]
+    fn the_corner_comes_before_an_obstacle_ahead_on_the_left() {
+        let goal = Point::new(5.0, 0.0);
+        let clear = [MAX_RANGE; 9];
+        let mut ahead_left = clear;
+        ahead_left[5] = 0.3;
+        let mut side = clear;
+        side[0] = 0.3;
+        // A hit on something ahead on the left, no wall on the right yet: turn left.
+        let mut bug = Bug2::new(Bug2Config::default());
+        bug.decide(Point::new(0.0, 0.0), 0.0, goal, &clear);
+        let (v, w) = bug.decide(Point::new(1.0, 0.0), 0.0, goal, &ahead_left);
+        assert!(v == 0.0 && w > 0.0, "{v} {w}");
+        let (v, w) = bug.decide(Point::new(1.0, 0.0), 0.2, goal, &ahead_left);
+        assert!(v == 0.0 && w > 0.0, "{v} {w}");
+        // A wall on the right, then it ends with something ahead on the left: round the corner.
+        bug.decide(Point::new(1.0, 0.3), 1.0, goal, &side);
+        let (v, w) = bug.decide(Point::new(1.0, 0.4), 1.0, goal, &ahead_left);
+        assert!(v > 0.0 && w < 0.0, "rounds the corner to the right: {v} {w}");
+        // Something straight ahead still turns it left.
+        let mut ahead = clear;
+        ahead[4] = 0.3;
+        let (v, w) = bug.decide(Point::new(1.0, 0.5), 1.0, goal, &ahead);
+        assert!(v == 0.0 && w > 0.0, "{v} {w}");
     }
 
     /// The hit point passed the other way round (down the other side of a dead end) is not
