@@ -508,16 +508,17 @@ fn drive_noisy(
 #[test]
 fn robust_gets_through_a_barn_world_with_typical_noise() {
     // BARN world 30 with the typical sonar and odometer errors (5 % missed echoes): the robust
-    // navigator takes about 90 s with exact sensors. With noise the approach strategy sees
-    // closing echoes that are not there, and each one seen while the robot stands starts a
-    // retreat: seeds 0-3 took 97-112 s without `retreat` and 118-233 s with it (3-24 retreats;
-    // an open defect, README "What is left"), hence 250 s here where it was 150 s.
+    // navigator takes about 90 s with exact sensors. With noise the approach strategy used to
+    // fit a closing rate across a reading's jump (a side cone's nearest point passing to a
+    // nearer cylinder) and, the robot standing, retreat from it: seeds 0-3 took 118-279 s with
+    // 3-24 retreats, hence a bound of 250 s. Windows with a jump fit no rate now: 97-121 s, 1-5
+    // retreats, and the bound is back at the 150 s it was up to 0.6.2.
     let w = World::load(&repo("worlds/barn/world_30.ron")).unwrap();
     let typical = NoiseModel::typical();
     for seed in 0..4 {
         let (o, miss) = drive_noisy(Choice::named("robust"), &w, &typical, seed, 300.0);
         assert!(o.reached && o.collisions == 0, "seed {seed}: {}", o.summary());
-        assert!(o.time_s < 250.0, "seed {seed}: {} s", o.time_s);
+        assert!(o.time_s < 150.0, "seed {seed}: {} s", o.time_s);
         assert!(miss <= w.reach_radius + 0.01, "seed {seed}: ends {miss} m from the target");
     }
 }

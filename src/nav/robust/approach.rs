@@ -85,6 +85,9 @@ pub struct Approach {
     config: ApproachConfig,
     /// Readings the rate is fitted over (2: the difference of the last two).
     window: usize,
+    /// The sonars' stated range noise, σ = `noise.0` + `noise.1` × range (m), for telling a
+    /// jump of a reading from noise; `None`: not known, no reading counts as a jump.
+    noise: Option<(f64, f64)>,
     previous: Option<[f64; COUNT]>,
     /// The last `window` periods' readings, speeds and whether they were comparable (window > 2).
     history: std::collections::VecDeque<([f64; COUNT], f64, bool)>,
@@ -108,6 +111,13 @@ impl Approach {
         Approach { config, window: window.max(2), ..Default::default() }
     }
 
+    /// [`Approach::with_window`] for sonars whose range noise is σ = `sigma_m` + `fraction` ×
+    /// range: a window in which a reading jumps by more than a mover and that noise explain
+    /// (the cone's nearest point passing to another obstacle) fits no rate.
+    pub fn with_noise(config: ApproachConfig, window: usize, sigma_m: f64, fraction: f64) -> Self {
+        Approach { noise: Some((sigma_m, fraction)), ..Approach::with_window(config, window) }
+    }
+
     /// Per sonar, the closing rate fitted over the window (m/s, positive when the reading
     /// grows) and the mean speed over it, once the window is full and every period in it was
     /// comparable.
@@ -129,8 +139,26 @@ impl Approach {
         let mean_t = 0.5 * (n - 1.0);
         let sxx: f64 = (0..self.window).map(|k| (k as f64 - mean_t).powi(2)).sum();
         let mut rates = [0.0; COUNT];
+        // A step between two readings beyond what the fastest closing counted plus four
+        // standard deviations of the difference of two noisy readings is a jump, not a mover: a
+        // slope fitted across it would read the step as a steady closing.
+        let jump = |d: f64| {
+            let (sigma_m, fraction) = self.noise.unwrap_or((f64::INFINITY, 0.0));
+            self.config.max_closing * dt + 4.0 * std::f64::consts::SQRT_2 * (sigma_m + fraction * d)
+        };
+        let jumps = |i: usize| {
+            let mut readings = self.history.iter().map(|h| h.0[i]);
+            let first = readings.next().unwrap_or(MAX_RANGE);
+            readings
+                .scan(first, |last, d| {
+                    let step = (d - *last).abs();
+                    *last = d;
+                    Some(step > jump(d))
+                })
+                .any(|j| j)
+        };
         for (i, rate) in rates.iter_mut().enumerate() {
-            if self.history.iter().any(|h| h.0[i] >= MAX_RANGE) {
+            if self.history.iter().any(|h| h.0[i] >= MAX_RANGE) || jumps(i) {
                 *rate = f64::NAN;
                 continue;
             }
@@ -267,6 +295,32 @@ mod tests {
             s[1] = if k % 8 == 7 { MAX_RANGE } else { reading(k) };
             assert!(!a.update(&s, 0.0, 0.0, 0.1, 0.1 * k as f64), "period {k}");
         }
+    }
+
+    #[test]
+    fn a_reading_that_steps_to_a_nearer_obstacle_is_no_mover_a_steady_closing_is() {
+        // Driving at 0.1 m/s past obstacles on the right (sonar 1, 67.5° off the heading): the
+        // reading holds at 0.8 m, then the cone's nearest point passes to an obstacle 0.25 m
+        // nearer (σ = 2 cm + 1 % of the range: a jump is a step over 0.035 m + 4 √2 σ, 0.18 m
+        // here; no noise drawn, the step is what matters).
+        let c = ApproachConfig::default();
+        let window = c.window_for(0.02, 0.01, 0.1);
+        let run = |mut a: Approach, reading: &dyn Fn(usize) -> f64| {
+            (0..40).find(|&k| {
+                let mut s = [MAX_RANGE; COUNT];
+                s[1] = reading(k);
+                a.update(&s, 0.1, 0.0, 0.1, 0.1 * k as f64)
+            })
+        };
+        let step = |k: usize| if k < 15 { 0.8 } else { 0.55 };
+        // Fitted across the step, the slope reads as a closing: without the stated noise the
+        // detector cannot tell the step from a mover and yields.
+        assert!(run(Approach::with_window(c, window), &step).is_some());
+        assert_eq!(run(Approach::with_noise(c, window, 0.02, 0.01), &step), None);
+        // The same obstacle closing in steadily at 0.2 m/s beyond the robot's own motion.
+        let closing = |k: usize| 0.9 - (0.2 + 0.1 * 67.5_f64.to_radians().cos()) * 0.1 * k as f64;
+        let seen = run(Approach::with_noise(c, window, 0.02, 0.01), &closing).expect("a mover");
+        assert!((window..window + 4).contains(&seen), "yielded from period {seen}");
     }
 
     #[test]

@@ -253,7 +253,12 @@ pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strate
         c.route.map(|r| Box::new(Route::new(r)) as _),
         c.memory.map(|m| Box::new(StateMemory::new(m)) as _),
         c.approach.map(|a| {
-            Box::new(Approach::with_window(a, a.window_for(sonar.sigma_m, sonar.range_fraction, dt))) as _
+            Box::new(Approach::with_noise(
+                a,
+                a.window_for(sonar.sigma_m, sonar.range_fraction, dt),
+                sonar.sigma_m,
+                sonar.range_fraction,
+            )) as _
         }),
         // propose
         c.stall.map(|s| Box::new(Stall::new(s)) as _),
