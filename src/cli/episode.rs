@@ -7,7 +7,9 @@ use neurofuzzy_nav::nav::{MemoryConfig, NavigatorConfig, WheelSpeedModel};
 use neurofuzzy_nav::robot::Driver;
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
-use neurofuzzy_nav::sim::{DEFAULT_WHEEL_AXES_TOLERANCE, DriverPlugin, Outcome, Plugin, SimConfig, Simulation};
+use neurofuzzy_nav::sim::{
+    DEFAULT_WHEEL_AXES_TOLERANCE, DriverPlugin, Outcome, Plugin, SimConfig, Simulation,
+};
 use neurofuzzy_nav::world::World;
 
 use super::choice::ControllerArgs;
