@@ -81,6 +81,34 @@ impl Default for VfhConfig {
 struct CertaintyGrid {
     // Ordered, so that sums over it (and so the runs) are the same every time.
     cells: std::collections::BTreeMap<(i64, i64), f64>,
+    /// The cells an update changed, the only ones it can have emptied.
+    touched: Vec<(i64, i64)>,
+}
+
+impl CertaintyGrid {
+    /// Every cell whose centre `(i + ½, j + ½)·cell` can lie within `radius` of `centre`, in
+    /// the map's order: the columns the disc spans, each through a range of its rows. (The
+    /// whole map when the disc is not finite, its radius negative, or it spans more columns
+    /// than the map has cells.)
+    fn near(
+        &self,
+        centre: Point,
+        radius: f64,
+        cell: f64,
+    ) -> Box<dyn Iterator<Item = (&(i64, i64), &f64)> + '_> {
+        // A cell of room on each side for rounding.
+        let span = |x: f64| ((x - radius) / cell - 1.5).floor()..=((x + radius) / cell + 0.5).ceil();
+        let (xs, ys) = (span(centre.x), span(centre.y));
+        let finite = [*xs.start(), *xs.end(), *ys.start(), *ys.end()].iter().all(|v| v.is_finite());
+        if !finite || !(radius >= 0.0) || xs.end() - xs.start() > self.cells.len() as f64 {
+            return Box::new(self.cells.iter());
+        }
+        let (j_lo, j_hi) = (*ys.start() as i64, *ys.end() as i64);
+        Box::new(
+            (*xs.start() as i64..=*xs.end() as i64)
+                .flat_map(move |i| self.cells.range((i, j_lo)..=(i, j_hi))),
+        )
+    }
 }
 
 /// The VFH+ controller.
@@ -128,14 +156,22 @@ impl Vfh {
                 let key = self.key(origin + dir * (k as f64 * c.cell));
                 if let Some(v) = self.grid.cells.get_mut(&key) {
                     *v = (*v - c.decrement).max(0.0);
+                    self.grid.touched.push(key);
                 }
             }
             if echo {
-                let v = self.grid.cells.entry(self.key(origin + dir * d)).or_insert(0.0);
+                let key = self.key(origin + dir * d);
+                let v = self.grid.cells.entry(key).or_insert(0.0);
                 *v = (*v + c.increment).min(c.max_certainty);
+                self.grid.touched.push(key);
             }
         }
-        self.grid.cells.retain(|_, v| *v > 0.0);
+        // Every other cell kept its certainty, above 0 since the last update.
+        for key in self.grid.touched.drain(..) {
+            if self.grid.cells.get(&key).is_some_and(|v| !(*v > 0.0)) {
+                self.grid.cells.remove(&key);
+            }
+        }
     }
 
     /// The polar histogram at `pose`, sector 0 at the odometry frame's +x.
@@ -146,7 +182,7 @@ impl Vfh {
         let (a, b) = (1.0 + c.window * c.window, 1.0);
         let enlarge = ROBOT_RADIUS + c.safety;
         let mut h = vec![0.0; n];
-        for (&(i, j), &cert) in &self.grid.cells {
+        for (&(i, j), &cert) in self.grid.near(pose.position, c.window, c.cell) {
             let centre = Point::new((i as f64 + 0.5) * c.cell, (j as f64 + 0.5) * c.cell);
             let v = centre - pose.position;
             let d = v.norm();
@@ -156,9 +192,9 @@ impl Vfh {
             let m = cert * cert * (a - b * d * d);
             let beta = v.angle();
             let gamma = if d <= enlarge { std::f64::consts::FRAC_PI_2 } else { (enlarge / d).asin() };
-            for (k, hk) in h.iter_mut().enumerate() {
+            for k in sectors_near(beta, gamma, alpha, n) {
                 if wrap_angle(k as f64 * alpha - beta).abs() <= gamma {
-                    *hk += m;
+                    h[k] += m;
                 }
             }
         }
@@ -185,7 +221,7 @@ impl Vfh {
         let (mut left_limit, mut right_limit) = (std::f64::consts::PI, -std::f64::consts::PI);
         let left_centre = pose.to_odom(Point::new(0.0, r));
         let right_centre = pose.to_odom(Point::new(0.0, -r));
-        for (&(i, j), &cert) in &self.grid.cells {
+        for (&(i, j), &cert) in self.grid.near(pose.position, c.window, c.cell) {
             if cert < c.increment {
                 continue;
             }
@@ -266,6 +302,29 @@ impl Vfh {
     }
 }
 
+/// The sectors `k` (of `n`, `k·alpha` rad each) that can be within `gamma` of `beta` (rad,
+/// at most π/2 either side), each once: those of the arc `[β − γ, β + γ]` and its copy a turn
+/// up, with a sector of room on each side for rounding, or all of them when that is no fewer.
+fn sectors_near(beta: f64, gamma: f64, alpha: f64, n: usize) -> impl Iterator<Item = usize> {
+    let span = |lo: f64, hi: f64| {
+        let (lo, hi) = ((lo / alpha).floor() - 1.0, (hi / alpha).ceil() + 1.0);
+        (lo.max(0.0), hi.min(n as f64 - 1.0))
+    };
+    let tau = std::f64::consts::TAU;
+    let (a, b) = (span(beta - gamma, beta + gamma), span(beta - gamma + tau, beta + gamma + tau));
+    let usable = [a.0, a.1, b.0, b.1].iter().all(|v| v.is_finite()) && gamma <= std::f64::consts::FRAC_PI_2;
+    let (first, second) = if !usable || (a.1 - a.0) + (b.1 - b.0) + 2.0 >= n as f64 {
+        ((0.0, n as f64 - 1.0), (1.0, 0.0))
+    } else if b.0 <= a.1 + 1.0 {
+        // The two overlap or touch: one range.
+        ((a.0.min(b.0), a.1.max(b.1)), (1.0, 0.0))
+    } else {
+        (a, b)
+    };
+    let range = |(lo, hi): (f64, f64)| if lo <= hi { lo as usize..hi as usize + 1 } else { 0..0 };
+    range(first).chain(range(second))
+}
+
 impl Driver for Vfh {
     fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
         let s = *ctx.sensors;
@@ -315,5 +374,109 @@ mod tests {
         assert!(!free[0], "straight ahead is blocked");
         let dir = vfh.direction(pose, target).unwrap();
         assert!(wrap_angle(dir).abs() > 20f64.to_radians(), "goes round: {}", dir.to_degrees());
+    }
+
+    #[test]
+    fn the_windowed_grid_gives_the_histogram_and_masks_of_the_whole_grid_bit_for_bit() {
+        let mut seed = 0x7f4_u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let mut config = VfhConfig::default();
+            match case % 6 {
+                4 => config.sector_deg = 7.0,
+                5 => (config.window, config.cell, config.turn_radius) = (1.2, 0.07, 0.4),
+                _ => {}
+            }
+            let (mut vfh, mut whole) = (Vfh::new(config), Vfh::new(config));
+            let mut pose = OdomPose {
+                position: Point::new(10.0 * rnd() - 5.0, 10.0 * rnd() - 5.0),
+                heading: 7.0 * rnd(),
+            };
+            for _ in 0..(rnd() * 80.0) as usize {
+                pose.position = pose.position + Point::new(0.4 * rnd() - 0.2, 0.4 * rnd() - 0.2);
+                pose.heading += rnd() - 0.5;
+                let s: Readings =
+                    std::array::from_fn(|_| if rnd() < 0.3 { MAX_RANGE } else { 0.05 + 2.5 * rnd() });
+                vfh.sense(pose, &s);
+                // The update as first written: every cell of the grid looked at afterwards.
+                let c = whole.config;
+                for (i, &d) in s.iter().enumerate() {
+                    let dir = Point::from_angle(pose.heading + sonar::axis(i));
+                    let origin = pose.to_odom(sonar::mount(i));
+                    for k in 0..((d / c.cell).floor() as usize).saturating_sub(1) {
+                        let key = whole.key(origin + dir * (k as f64 * c.cell));
+                        if let Some(v) = whole.grid.cells.get_mut(&key) {
+                            *v = (*v - c.decrement).max(0.0);
+                        }
+                    }
+                    if (MIN_RANGE..MAX_RANGE).contains(&d) {
+                        let v = whole.grid.cells.entry(whole.key(origin + dir * d)).or_insert(0.0);
+                        *v = (*v + c.increment).min(c.max_certainty);
+                    }
+                }
+                whole.grid.cells.retain(|_, v| *v > 0.0);
+                assert_eq!(vfh.grid.cells, whole.grid.cells, "case {case}");
+            }
+            // The histogram over every cell and every sector.
+            let c = config;
+            let alpha = c.sector_deg.to_radians();
+            let enlarge = ROBOT_RADIUS + c.safety;
+            let mut want = vec![0.0; vfh.sectors()];
+            for (&(i, j), &cert) in &whole.grid.cells {
+                let v = Point::new((i as f64 + 0.5) * c.cell, (j as f64 + 0.5) * c.cell) - pose.position;
+                let d = v.norm();
+                if d > c.window || d < 1e-6 {
+                    continue;
+                }
+                let m = cert * cert * (1.0 + c.window * c.window - d * d);
+                let gamma = if d <= enlarge { std::f64::consts::FRAC_PI_2 } else { (enlarge / d).asin() };
+                for (k, hk) in want.iter_mut().enumerate() {
+                    if wrap_angle(k as f64 * alpha - v.angle()).abs() <= gamma {
+                        *hk += m;
+                    }
+                }
+            }
+            let got = vfh.histogram(pose);
+            assert_eq!(
+                got.iter().map(|h| h.to_bits()).collect::<Vec<_>>(),
+                want.iter().map(|h| h.to_bits()).collect::<Vec<_>>(),
+                "case {case}"
+            );
+            // Hysteresis on that histogram and the masks from every cell of the grid.
+            let mut blocked = vfh.blocked.clone();
+            for (b, &v) in blocked.iter_mut().zip(&want) {
+                if v > c.tau_high {
+                    *b = true;
+                } else if v < c.tau_low {
+                    *b = false;
+                }
+            }
+            let (mut left_limit, mut right_limit) = (std::f64::consts::PI, -std::f64::consts::PI);
+            let left_centre = pose.to_odom(Point::new(0.0, c.turn_radius));
+            let right_centre = pose.to_odom(Point::new(0.0, -c.turn_radius));
+            for (&(i, j), &cert) in &whole.grid.cells {
+                let p = Point::new((i as f64 + 0.5) * c.cell, (j as f64 + 0.5) * c.cell);
+                if cert < c.increment || p.distance(pose.position) > c.window {
+                    continue;
+                }
+                let rel = wrap_angle((p - pose.position).angle() - pose.heading);
+                if rel > 0.0 && p.distance(left_centre) < c.turn_radius + enlarge {
+                    left_limit = left_limit.min(rel);
+                }
+                if rel < 0.0 && p.distance(right_centre) < c.turn_radius + enlarge {
+                    right_limit = right_limit.max(rel);
+                }
+            }
+            let want_free: Vec<bool> = (0..blocked.len())
+                .map(|k| {
+                    let rel = wrap_angle(k as f64 * alpha - pose.heading);
+                    !blocked[k] && rel <= left_limit && rel >= right_limit
+                })
+                .collect();
+            assert_eq!(vfh.free_sectors(pose), want_free, "case {case}");
+        }
     }
 }
