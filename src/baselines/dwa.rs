@@ -264,7 +264,9 @@ impl Dwa {
     ) -> Option<f64> {
         let c = &self.config;
         let mut nearest = f64::INFINITY;
-        for &p in arc {
+        // The far end first: where an arc meets an echo it usually does so there, and the
+        // minimum does not depend on the order.
+        for &p in arc.iter().rev() {
             if p.x.is_finite() && p.y.is_finite() {
                 nearest = grid.nearest(p, nearest, lost)?;
             } else {
