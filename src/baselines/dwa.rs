@@ -9,6 +9,9 @@
 //! r the robot's radius, infinite when ρ ≤ r. (That implementation is for a 1 m/s robot of 1 m
 //! radius; dividing by v_max and multiplying by r makes the terms the same size for ours.) When both the best and the current speed are about zero it turns on the spot, as that
 //! implementation does. Echoes are the sonars' axis points of the last `keep_for` s.
+//!
+//! The search finds the arc that rolling every arc against every echo finds, bit for bit, with
+//! far less work ([`Dwa::choose`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -286,6 +289,19 @@ impl Dwa {
     }
 
     /// The best `(v, ω)` in the dynamic window around the current `(v0, ω0)`.
+    ///
+    /// The lowest cost of the window, ties to the first in sampling order, found without
+    /// rolling every arc against every echo, and the same choice bit for bit: each arc's
+    /// heading and speed terms come first (the headings after each step are the same for every
+    /// speed of a turn rate, so their sines and cosines are taken once per turn rate); the
+    /// clearance term `clearance_weight · r/ρ` is never negative, so they bound its cost from
+    /// below, and the arcs are tried in the order of that bound until it cannot beat the best
+    /// so far. An arc's points are taken far end first, each one's nearest echo searched for in
+    /// a grid of buckets ring by ring outwards, and the search stops as soon as the distance so
+    /// far makes the arc collide, inadmissible or no better than the best (each of the three
+    /// only gets worse as the distance falls, and a minimum does not depend on its order). With a negative or NaN
+    /// clearance weight or braking deceleration, where those bounds do not hold, every arc is
+    /// tried in full.
     pub fn choose(
         &self,
         from: Point,
@@ -299,18 +315,6 @@ impl Dwa {
     }
 
     /// [`Dwa::choose`] in `s`'s buffers.
-    ///
-    /// The lowest cost of the window, ties to the first in sampling order, found without
-    /// rolling every arc against every echo, and the same choice bit for bit: each arc's
-    /// heading and speed terms come first (the headings after each step are the same for every
-    /// speed of a turn rate, so their sines and cosines are taken once per turn rate); the
-    /// clearance term `clearance_weight · r/ρ` is never negative, so they bound its cost from
-    /// below, and the arcs are tried in the order of that bound until it cannot beat the best
-    /// so far. An arc's nearest echo is searched for in a grid of buckets, nearest first, and
-    /// the search stops as soon as the distance so far makes the arc collide, inadmissible or
-    /// no better than the best (each only falls as the distance falls). With a negative or NaN
-    /// clearance weight or braking deceleration, where those bounds do not hold, every arc is
-    /// tried in full.
     #[allow(clippy::too_many_arguments)]
     fn choose_in(
         &self,
