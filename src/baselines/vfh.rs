@@ -100,7 +100,7 @@ impl CertaintyGrid {
         let span = |x: f64| ((x - radius) / cell - 1.5).floor()..=((x + radius) / cell + 0.5).ceil();
         let (xs, ys) = (span(centre.x), span(centre.y));
         let finite = [*xs.start(), *xs.end(), *ys.start(), *ys.end()].iter().all(|v| v.is_finite());
-        if !finite || !(radius >= 0.0) || xs.end() - xs.start() > self.cells.len() as f64 {
+        if !finite || radius.is_nan() || radius < 0.0 || xs.end() - xs.start() > self.cells.len() as f64 {
             return Box::new(self.cells.iter());
         }
         let (j_lo, j_hi) = (*ys.start() as i64, *ys.end() as i64);
@@ -168,7 +168,7 @@ impl Vfh {
         }
         // Every other cell kept its certainty, above 0 since the last update.
         for key in self.grid.touched.drain(..) {
-            if self.grid.cells.get(&key).is_some_and(|v| !(*v > 0.0)) {
+            if self.grid.cells.get(&key).is_some_and(|v| v.is_nan() || *v <= 0.0) {
                 self.grid.cells.remove(&key);
             }
         }
