@@ -51,6 +51,7 @@ use super::memory::{MemoryConfig, StateMemory};
 use super::navigator::{publish_io, raw_inputs};
 use super::wheel_model::WheelSpeedModel;
 use crate::fuzzy::{Controller, Inputs};
+use crate::geometry::Point;
 use crate::robot::{Datasheet, Driver, MAX_WHEEL_SPEED, RobotContext};
 use crate::telemetry::Mode;
 
@@ -281,9 +282,20 @@ pub struct RobustNavigator {
     config: RobustConfig,
     odometer: Odometer,
     map: EchoMap,
+    /// Whether the map has been sized for the target (in the first period).
+    map_sized: bool,
     trail: Trail,
     strategies: Vec<Box<dyn Strategy>>,
     strengths: Vec<f64>,
+}
+
+/// The echo map's half extent for a target at `target` (odometry frame: from the start): the
+/// configured one, or enough to hold the target and the route's planning margin round it. A way
+/// planned towards a target beyond the map's edge finds no goal, and every plan then searched
+/// the whole map in vain (a 40 m field took a third of a second per period).
+fn map_extent(config: &RobustConfig, target: Point) -> f64 {
+    let margin = config.route.map_or(0.0, |r| r.plan_margin) + 1.0;
+    config.map.half_extent.max(target.x.abs().max(target.y.abs()) + margin)
 }
 
 impl RobustNavigator {
@@ -296,6 +308,7 @@ impl RobustNavigator {
             controller,
             odometer: Odometer::default(),
             map: EchoMap::new(config.map),
+            map_sized: false,
             trail: Trail::default(),
             strategies: strategies(&config, &Datasheet::default()),
             config,
@@ -347,6 +360,13 @@ impl Driver for RobustNavigator {
         }
         let (dt, now) = (ctx.control_period, ctx.time);
         let (pose, target) = self.odometer.update(&sensors, dt);
+        if !self.map_sized {
+            self.map_sized = true;
+            let half_extent = map_extent(&self.config, target);
+            if half_extent > self.config.map.half_extent {
+                self.map = EchoMap::new(EchoMapConfig { half_extent, ..self.config.map });
+            }
+        }
         self.map.update(pose, &sensors.sonar, now);
         // The strip ahead, for the stall and the guard: the guard's margins, its defaults when it is off.
         let strip = self.config.guard.unwrap_or_default();
@@ -393,6 +413,16 @@ mod tests {
 
     fn names(n: &RobustNavigator) -> Vec<&'static str> {
         n.strategies().map(|s| s.name()).collect()
+    }
+
+    #[test]
+    fn the_echo_map_holds_a_far_target_and_the_planning_margin_round_it() {
+        let c = RobustConfig::default();
+        // The shipped worlds' targets (at most about 25 m away): the configured 30 m.
+        assert_eq!(map_extent(&c, Point::new(17.0, -24.0)), 30.0);
+        // A 40 m field's far corner: 38 m on each axis, plus the route's 4 m margin and a metre.
+        assert_eq!(map_extent(&c, Point::new(38.0, 38.0)), 43.0);
+        assert_eq!(map_extent(&RobustConfig { route: None, ..c.clone() }, Point::new(-38.0, 2.0)), 39.0);
     }
 
     #[test]
