@@ -13,12 +13,19 @@
 //! `worlds/suites/office.ron`). It prints the median ratio of each, the whole simulation's cost
 //! with the controller over the same with `paper`.
 //!
+//! A second group, `scaling`, runs `robust` and the idle plugin the same way in open fields of
+//! 5 × 5 m to 40 × 40 m with the same density of cylinders (one every 2 m on a lattice, none near
+//! the start or the target), the robot at one corner and the target at the other: how the
+//! navigator's own time per period, (robust − idle) / 300, grows with the world
+//! (`cargo bench --bench controllers -- scaling`; docs/speed.md has the figures).
+//!
 //! `cargo bench --bench controllers`
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use criterion::{BatchSize, Criterion, criterion_group};
+use criterion::measurement::WallTime;
+use criterion::{BatchSize, BenchmarkGroup, Criterion, criterion_group};
 use neurofuzzy_nav::bench::generate::{self, Kind};
 use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::ron_file::RonFile;
@@ -43,13 +50,16 @@ fn run(sim: &mut Simulation, plugin: &mut dyn Plugin) {
     }
 }
 
-fn bench(c: &mut Criterion) {
-    let w = world();
-    let mut g = c.benchmark_group("controllers");
-    g.sample_size(20);
-    g.bench_function("idle", |b| {
+/// The idle plugin and each controller of `names` on `w`, as `idle{suffix}` and `NAME{suffix}`.
+fn bench_on<'a>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    w: &World,
+    suffix: &str,
+    names: impl IntoIterator<Item = &'a str>,
+) {
+    g.bench_function(format!("idle{suffix}"), |b| {
         b.iter_batched(
-            || Simulation::new(&w, SimConfig::default()).unwrap(),
+            || Simulation::new(w, SimConfig::default()).unwrap(),
             |mut sim| {
                 let mut idle = |ctx: &mut ControlContext<'_>| {
                     ctx.command.left = 0.10;
@@ -61,12 +71,12 @@ fn bench(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
-    for name in controllers::names() {
-        g.bench_function(name, |b| {
+    for name in names {
+        g.bench_function(format!("{name}{suffix}"), |b| {
             b.iter_batched(
                 || {
                     (
-                        Simulation::new(&w, SimConfig::default()).unwrap(),
+                        Simulation::new(w, SimConfig::default()).unwrap(),
                         controllers::build(&Choice::named(name)).unwrap(),
                     )
                 },
@@ -78,7 +88,45 @@ fn bench(c: &mut Criterion) {
             )
         });
     }
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("controllers");
+    g.sample_size(20);
+    bench_on(&mut g, &world(), "", controllers::names());
     g.finish();
+    // How robust's cost per period grows with the world: `scaling/robust/SIDE` against
+    // `scaling/idle/SIDE` in fields of 5 to 40 m a side.
+    let mut g = c.benchmark_group("scaling");
+    g.sample_size(10);
+    for side in [5.0, 10.0, 20.0, 40.0] {
+        bench_on(&mut g, &field(side), &format!("/{side}"), ["robust"]);
+    }
+    g.finish();
+}
+
+/// A square field of `side` m: cylinders of 0.15 m radius every 2 m, kept 1.5 m clear of the
+/// start (1, 1) and the target (side − 1, side − 1).
+fn field(side: f64) -> World {
+    let (start, target) = ((1.0, 1.0), (side - 1.0, side - 1.0));
+    let clear = |p: (f64, f64), q: (f64, f64)| ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt() > 1.5;
+    let mut obstacles = Vec::new();
+    let n = (side / 2.0) as usize;
+    for i in 0..n {
+        for j in 0..n {
+            let c = (1.0 + 2.0 * i as f64 + if j % 2 == 0 { 0.0 } else { 1.0 }, 2.0 + 2.0 * j as f64);
+            if c.0 < side - 0.5 && c.1 < side - 0.5 && clear(c, start) && clear(c, target) {
+                obstacles.push(format!("Circle(center: ({:.2}, {:.2}), radius: 0.15)", c.0, c.1));
+            }
+        }
+    }
+    let text = format!(
+        "World(name: \"field_{side}\", robot: (position: (1.0, 1.0), heading_deg: 45.0), \
+         target: Fixed(({t:.1}, {t:.1})), obstacles: [{}], time_limit: 10000.0, reach_radius: 0.2)",
+        obstacles.join(", "),
+        t = target.0,
+    );
+    World::from_ron(&text, "field.ron".as_ref()).unwrap()
 }
 
 /// The 300 periods of `world` with controller `name`, in seconds.
