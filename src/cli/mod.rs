@@ -55,7 +55,7 @@ enum Command {
     /// Run every world of some suites (in parallel), one JSON line per episode, and summarize;
     /// `bench summarize FILE…` summarizes saved lines.
     Bench(bench::Args),
-    /// Write seeded worlds of a kind (clutter, traps, maze, crossing) for benchmark suites.
+    /// Write seeded worlds of a kind (clutter, traps, maze, crossing, dynamic, office) for benchmark suites.
     Generate(generate::Args),
     /// Convert other benchmarks' worlds to world files (`import barn`).
     Import(import::Args),
