@@ -315,10 +315,8 @@ impl SearchScratch {
             self.stamp[k] = self.search;
         }
     }
+    /// Closes a node of this search (every node closed was set first: it came off the open list).
     fn close(&mut self, k: usize) {
-        if !self.fresh(k) {
-            (self.g[k], self.parent[k]) = (f64::INFINITY, usize::MAX);
-        }
         self.stamp[k] = -self.search;
     }
 }

@@ -142,20 +142,12 @@ impl Approach {
         // A step between two readings beyond what the fastest closing counted plus four
         // standard deviations of the difference of two noisy readings is a jump, not a mover: a
         // slope fitted across it would read the step as a steady closing.
-        let jump = |d: f64| {
-            let (sigma_m, fraction) = self.noise.unwrap_or((f64::INFINITY, 0.0));
-            self.config.max_closing * dt + 4.0 * std::f64::consts::SQRT_2 * (sigma_m + fraction * d)
-        };
+        let (sigma_m, fraction) = self.noise.unwrap_or((f64::INFINITY, 0.0));
+        let jump =
+            |d: f64| self.config.max_closing * dt + 4.0 * std::f64::consts::SQRT_2 * (sigma_m + fraction * d);
         let jumps = |i: usize| {
-            let mut readings = self.history.iter().map(|h| h.0[i]);
-            let first = readings.next().unwrap_or(MAX_RANGE);
-            readings
-                .scan(first, |last, d| {
-                    let step = (d - *last).abs();
-                    *last = d;
-                    Some(step > jump(d))
-                })
-                .any(|j| j)
+            let readings = self.history.iter().map(|h| h.0[i]);
+            readings.clone().zip(readings.skip(1)).any(|(last, d)| (d - last).abs() > jump(d))
         };
         for (i, rate) in rates.iter_mut().enumerate() {
             if self.history.iter().any(|h| h.0[i] >= MAX_RANGE) || jumps(i) {
