@@ -52,6 +52,7 @@ fn dense_world() -> World {
         name: "dense".into(),
         robot: RobotStart { position: Point::new(1.0, 10.0), heading_deg: 0.0 },
         target: Motion::Fixed(Point::new(19.0, 10.0)),
+        robots: Vec::new(),
         obstacles,
         movers: vec![],
         time_limit: 1e6,

@@ -73,6 +73,14 @@ pub enum ControllerError {
     /// Options that apply to another controller.
     #[error("{0}")]
     Misplaced(String),
+    /// One robot's controller (of a world with several) cannot be built.
+    #[error("robot `{name}`: {source}")]
+    Robot {
+        /// The robot's name.
+        name: String,
+        /// Why.
+        source: Box<ControllerError>,
+    },
 }
 
 /// One registered controller.
@@ -139,6 +147,43 @@ pub const REGISTRY: &[Entry] = &[
 /// The registered names.
 pub fn names() -> impl Iterator<Item = &'static str> {
     REGISTRY.iter().map(|e| e.name)
+}
+
+/// Robot `robot`'s controller in `world`: its own when the world names one (with its settings
+/// file, relative to `world_dir`), the run's `choice` otherwise. The fuzzy controller and the
+/// paper navigator's options are the run's; `--without` applies when the robot's controller is
+/// the run's.
+pub fn choice_for(choice: &Choice, robot: &crate::world::RobotEntry, world_dir: &std::path::Path) -> Choice {
+    let mut c = choice.clone();
+    if let Some(name) = &robot.controller {
+        if *name != choice.name {
+            c.without.clear();
+            c.config_file = None;
+        }
+        c.name = name.clone();
+    }
+    if let Some(file) = &robot.controller_config {
+        c.config_file = Some(world_dir.join(file));
+    }
+    c
+}
+
+/// One fresh controller per robot of `world` (see [`choice_for`]), in its order, for a
+/// [`FleetPlugin`](crate::sim::FleetPlugin). An unknown name or a bad settings file says which
+/// robot it is.
+pub fn build_fleet(
+    choice: &Choice,
+    world: &crate::world::World,
+    world_dir: &std::path::Path,
+) -> Result<Vec<Box<dyn Driver + Send>>, ControllerError> {
+    world
+        .robot_entries()
+        .iter()
+        .map(|r| {
+            build_send(&choice_for(choice, r, world_dir))
+                .map_err(|e| ControllerError::Robot { name: r.name.clone(), source: Box::new(e) })
+        })
+        .collect()
 }
 
 /// Builds the chosen controller (a fresh one, for one episode).

@@ -148,6 +148,7 @@ pub fn from_sdf(text: &str, path: &Path) -> Result<World, FileError> {
         name,
         robot: RobotStart { position: START, heading_deg: START_HEADING_DEG },
         target: Motion::Fixed(GOAL),
+        robots: Vec::new(),
         obstacles,
         movers: Vec::new(),
         time_limit: TIME_LIMIT,

@@ -164,9 +164,10 @@ pub struct BenchConfig {
     pub shard: Shard,
 }
 
-/// Makes the plugins that drive one episode (the navigator first), for that episode's seed, or
-/// says why it cannot.
-pub type PluginFactory<'a> = dyn Fn(u64) -> Result<Vec<Box<dyn Plugin>>, String> + Sync + 'a;
+/// Makes the plugins that drive one episode (the navigators first) of a world (with the folder
+/// its relative paths start from), for that episode's seed, or says why it cannot.
+pub type PluginFactory<'a> =
+    dyn Fn(&crate::world::World, &std::path::Path, u64) -> Result<Vec<Box<dyn Plugin>>, String> + Sync + 'a;
 
 /// Runs one episode and makes its record. Never panics on a bad world: a world that cannot be
 /// read, built or solved gives a record with status `error` and the reason.
@@ -175,7 +176,7 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
     let mut record = Record::new(ep, config);
     let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| -> Result<_, String> {
         let world = ep.world.world.as_ref().map_err(|e| e.clone())?;
-        let optimal = ep.optimal.get_or_init(|| planner::shortest_path(world, &config.planner));
+        let optimal = ep.optimal.get_or_init(|| fleet_or_single_path(world, &config.planner));
         match optimal {
             Ok(plan) => record.optimal_length_m = Some(plan.length),
             Err(PlanError::MovingTarget) => {
@@ -191,7 +192,9 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
         }
         let settings = SimConfig { seed: ep.seed, ..config.sim.clone() };
         let mut sim = Simulation::new(world, settings).map_err(|e| e.to_string())?;
-        let mut owned = plugins(ep.seed)?;
+        let dir =
+            ep.world.file.as_deref().and_then(std::path::Path::parent).unwrap_or(std::path::Path::new("."));
+        let mut owned = plugins(world, dir, ep.seed)?;
         let mut list: Vec<&mut dyn Plugin> = owned.iter_mut().map(|p| &mut **p as &mut dyn Plugin).collect();
         Ok(sim.run(&mut list))
     }));
@@ -209,6 +212,27 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
     }
     record.wall_time_s = started.elapsed().as_secs_f64();
     record
+}
+
+/// The optimal path of a one-robot world; of a world of several, the sum of each robot's own
+/// (planned with the others left out), so that the episode's path ratio compares the robots'
+/// summed paths with it.
+fn fleet_or_single_path(world: &crate::world::World, config: &PlannerConfig) -> Result<Plan, PlanError> {
+    if world.robot_count() == 1 {
+        return planner::shortest_path(world, config);
+    }
+    let mut total: Option<Plan> = None;
+    for i in 0..world.robot_count() {
+        let plan = planner::shortest_path(&world.robot_alone(i), config)?;
+        match &mut total {
+            None => total = Some(plan),
+            Some(t) => {
+                t.length += plan.length;
+                t.points.extend(plan.points);
+            }
+        }
+    }
+    total.ok_or(PlanError::NoPath)
 }
 
 /// BARN's score of an episode: success · OT / clip(AT, 2·OT, 8·OT), OT the optimal time at our

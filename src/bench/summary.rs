@@ -47,6 +47,16 @@ pub struct SummaryRow {
     pub mean_reversals_per_min: Option<f64>,
     /// Movers' hits by category: unseen, faster, while standing, turning, backing, driving.
     pub hits: [usize; 6],
+    /// Worlds of several robots: the robots of the episodes that ran (0 for one-robot suites)…
+    pub robots: usize,
+    /// …those that reached their targets without contact…
+    pub robot_successes: usize,
+    /// …those that reached their targets at all…
+    pub robots_reached: usize,
+    /// …and their contacts with another robot (a contact between two counts for both).
+    pub robot_robot_contacts: usize,
+    /// Mean makespan over the episodes in which every robot reached its target, s.
+    pub mean_makespan_s: Option<f64>,
 }
 
 /// The categories mover hits are counted in, with their column names.
@@ -121,6 +131,7 @@ impl Summary {
                 let ran: Vec<_> = g.iter().filter_map(|r| r.outcome.as_ref()).collect();
                 let changes: Vec<f64> = ran.iter().map(|o| o.command_change_mps).collect();
                 let reversals: Vec<f64> = ran.iter().map(|o| o.reversals_per_min).collect();
+                let fleets: Vec<&crate::sim::Fleet> = ran.iter().filter_map(|o| o.fleet.as_ref()).collect();
                 let hits: Vec<HitCategory> = ran
                     .iter()
                     .flat_map(|o| o.contacts.iter().filter_map(|c| c.mover.map(|m| m.category())))
@@ -142,6 +153,15 @@ impl Summary {
                     mean_command_change_mps: mean(&changes),
                     mean_reversals_per_min: mean(&reversals),
                     hits: HIT_CATEGORIES.map(|(c, _)| hits.iter().filter(|h| **h == c).count()),
+                    robots: fleets.iter().map(|f| f.robots.len()).sum(),
+                    robot_successes: fleets.iter().flat_map(|f| &f.robots).filter(|r| r.success()).count(),
+                    robots_reached: fleets.iter().map(|f| f.reached).sum(),
+                    robot_robot_contacts: fleets
+                        .iter()
+                        .flat_map(|f| &f.robots)
+                        .map(|r| r.contacts_robot)
+                        .sum(),
+                    mean_makespan_s: mean(&fleets.iter().filter_map(|f| f.makespan_s).collect::<Vec<_>>()),
                 }
             })
             .collect();
@@ -229,6 +249,28 @@ impl fmt::Display for Summary {
         self.table(f, &["command change mm/s", "reversals /min"], |r| {
             vec![opt(r.mean_command_change_mps.map(|v| 1000.0 * v), 2), opt(r.mean_reversals_per_min, 1)]
         })?;
+        // Worlds of several robots: robot-level beside the episode-level success above.
+        if self.rows.iter().any(|r| r.robots > 0) {
+            let columns =
+                ["robots", "robot success %", "robots reached %", "robot-robot contacts", "mean makespan s"];
+            writeln!(f)?;
+            self.table(f, &columns, |r| {
+                let share = |k: usize| {
+                    if r.robots == 0 {
+                        "–".to_string()
+                    } else {
+                        format!("{:.1}", 100.0 * k as f64 / r.robots as f64)
+                    }
+                };
+                vec![
+                    r.robots.to_string(),
+                    share(r.robot_successes),
+                    share(r.robots_reached),
+                    r.robot_robot_contacts.to_string(),
+                    opt(r.mean_makespan_s, 1),
+                ]
+            })?;
+        }
         // How the movers' hits came about, where there were any.
         if self.rows.iter().any(|r| r.hits.iter().sum::<usize>() > 0) {
             let columns: Vec<&str> =

@@ -10,12 +10,12 @@ use clap::Subcommand;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use neurofuzzy_nav::bench::suite::Suite;
 use neurofuzzy_nav::bench::{self, BenchConfig, Record, RecordLines, Shard, Status, Summary};
-use neurofuzzy_nav::controllers;
 use neurofuzzy_nav::planner::PlannerConfig;
-use neurofuzzy_nav::sim::{DriverPlugin, Plugin};
+use neurofuzzy_nav::sim::Plugin;
+use neurofuzzy_nav::world::World;
 
 use super::CliResult;
-use super::episode::NavArgs;
+use super::episode::{NavArgs, drivers_plugin};
 
 #[derive(clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -149,10 +149,9 @@ fn bench(args: RunArgs) -> CliResult {
         }
         (None, _) => None,
     };
-    let factory = |_seed: u64| -> Result<Vec<Box<dyn Plugin>>, String> {
-        let driver: Box<dyn Plugin> =
-            Box::new(DriverPlugin(controllers::build(&choice).map_err(|e| e.to_string())?));
-        Ok(vec![driver])
+    let factory = |world: &World, dir: &Path, _seed: u64| -> Result<Vec<Box<dyn Plugin>>, String> {
+        let drivers: Box<dyn Plugin> = drivers_plugin(&choice, world, dir).map_err(|e| e.to_string())?;
+        Ok(vec![drivers])
     };
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
 

@@ -8,7 +8,7 @@ use neurofuzzy_nav::robot::Driver;
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{
-    DEFAULT_WHEEL_AXES_TOLERANCE, DriverPlugin, Outcome, Plugin, SimConfig, Simulation,
+    DEFAULT_WHEEL_AXES_TOLERANCE, DriverPlugin, FleetPlugin, Outcome, Plugin, SimConfig, Simulation,
 };
 use neurofuzzy_nav::world::World;
 
@@ -177,22 +177,55 @@ pub struct EpisodeArgs {
 /// An episode that ran.
 pub struct Episode {
     pub world: World,
-    pub driver: Box<dyn Driver>,
+    /// Each robot's controller, in the world's order.
+    pub drivers: Vec<Box<dyn Driver + Send>>,
     pub outcome: Outcome,
 }
 
+/// The folder a world file's relative paths start from.
+pub fn folder_of(path: &std::path::Path) -> &std::path::Path {
+    path.parent().unwrap_or(std::path::Path::new("."))
+}
+
+/// The plugin that drives every robot of `world` (its controller, or each robot's own).
+pub fn drivers_plugin(
+    choice: &Choice,
+    world: &World,
+    world_dir: &std::path::Path,
+) -> Result<Box<dyn Plugin + Send>, controllers::ControllerError> {
+    let mut drivers = controllers::build_fleet(choice, world, world_dir)?;
+    Ok(match drivers.len() {
+        1 => Box::new(DriverPlugin(drivers.remove(0))),
+        _ => Box::new(FleetPlugin(drivers)),
+    })
+}
+
 impl EpisodeArgs {
-    /// Runs the episode, with `extra` plugins (recorders, loggers) after the navigator.
+    /// The world file, loaded.
+    pub fn load_world(&self) -> Result<World, Box<dyn std::error::Error>> {
+        Ok(World::load(&self.world)?)
+    }
+
+    /// Runs the episode, with `extra` plugins (recorders, loggers) after the navigators.
     pub fn run(&self, extra: &mut [&mut dyn Plugin]) -> Result<Episode, Box<dyn std::error::Error>> {
-        let world = World::load(&self.world)?;
-        let mut driver = controllers::build(&self.nav.choice()?)?;
+        let world = self.load_world()?;
+        let mut drivers = controllers::build_fleet(&self.nav.choice()?, &world, folder_of(&self.world))?;
         let config = SimConfig { seed: self.seed, ..self.nav.sim_config()? };
         let mut sim = Simulation::new(&world, config)?;
-        let mut drive = DriverPlugin(driver.as_mut());
-        let mut plugins: Vec<&mut dyn Plugin> = vec![&mut drive];
-        plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
-        let outcome = sim.run(&mut plugins);
-        drop(plugins);
-        Ok(Episode { world, driver, outcome })
+        let outcome = if drivers.len() == 1 {
+            let mut drive = DriverPlugin(drivers[0].as_mut());
+            let mut plugins: Vec<&mut dyn Plugin> = vec![&mut drive];
+            plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
+            sim.run(&mut plugins)
+        } else {
+            let mut fleet = FleetPlugin(std::mem::take(&mut drivers));
+            let mut plugins: Vec<&mut dyn Plugin> = vec![&mut fleet];
+            plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
+            let outcome = sim.run(&mut plugins);
+            drop(plugins);
+            drivers = fleet.0;
+            outcome
+        };
+        Ok(Episode { world, drivers, outcome })
     }
 }

@@ -27,6 +27,8 @@ pub enum Layout {
     Horizontal(Vec<Layout>, Vec<f32>),
     /// Parts one above the other, with their shares of the height.
     Vertical(Vec<Layout>, Vec<f32>),
+    /// Parts as tabs, one shown at a time.
+    Tabs(Vec<Layout>),
     /// A single view.
     View(View),
 }
@@ -100,7 +102,7 @@ impl Layout {
     pub fn views(&self) -> Vec<&View> {
         match self {
             Layout::View(v) => vec![v],
-            Layout::Horizontal(parts, _) | Layout::Vertical(parts, _) => {
+            Layout::Horizontal(parts, _) | Layout::Vertical(parts, _) | Layout::Tabs(parts) => {
                 parts.iter().flat_map(Layout::views).collect()
             }
         }
@@ -182,6 +184,14 @@ impl Layout {
                 }
                 Ok(path)
             }
+            Layout::Tabs(parts) => {
+                let children = parts.iter().map(|p| p.log(bp, ids)).collect::<Result<Vec<_>, _>>()?;
+                let arch = ContainerBlueprint::new(ContainerKind::Tabs)
+                    .with_contents(children.into_iter().map(|c| IncludedContent(c.into())));
+                let path = format!("container/{}", next_id(ids));
+                bp.log(path.as_str(), &arch)?;
+                Ok(path)
+            }
             Layout::Horizontal(parts, shares) | Layout::Vertical(parts, shares) => {
                 let children = parts.iter().map(|p| p.log(bp, ids)).collect::<Result<Vec<_>, _>>()?;
                 let (kind, horizontal) = match self {
@@ -228,6 +238,27 @@ pub fn dashboard(prefix: &str) -> Layout {
         .shares([0.28, 0.2, 0.16, 0.16, 0.2]),
     ])
     .shares([0.55, 0.45])
+}
+
+/// The dashboard of a run with several robots: every robot in one World view, and beside it
+/// each robot's wheel speeds and controller inputs as tabs (one robot's plots at a time, so the
+/// layout reads the same for 2 robots as for 16).
+pub fn fleet(names: &[String]) -> Layout {
+    let tabs = |what: &str, sub: &str| {
+        Layout::Tabs(
+            names
+                .iter()
+                .map(|n| {
+                    Layout::plot(format!("{n}: {what}"), format!("plots/{}/{sub}", super::entity_name(n)))
+                })
+                .collect(),
+        )
+    };
+    Layout::horizontal([
+        Layout::map("World", "world"),
+        Layout::vertical([tabs("wheel speeds (m/s)", "wheel_speed"), tabs("inputs (m, rad, m/s)", "inputs")]),
+    ])
+    .shares([0.62, 0.38])
 }
 
 /// The dashboard of a training recording: the demonstration run beside the criterion's curve.

@@ -7,7 +7,7 @@ use rerun::{Color, RecordingStream, TimeColumn};
 
 use super::batch::{Batch, Strengths};
 use super::trail::{Row, Trail};
-use super::{TIMELINE, color, robot_color, target_color};
+use super::{RobotPaths, TIMELINE, color};
 
 /// What the SDK's senders return (the logger wraps it in its [`super::RerunError`]).
 type StreamResult = Result<(), rerun::RecordingStreamError>;
@@ -16,6 +16,8 @@ use crate::robot::sonar::{ANGLES_DEG, CONE_DEG, COUNT, MAX_RANGE, RING_RADIUS};
 pub(super) struct Encoder {
     rec: RecordingStream,
     prefix: String,
+    /// Where this robot's entities go.
+    paths: RobotPaths,
     /// Per sonar, the robot-frame unit vectors of its cone's right edge, axis and left edge.
     cone_directions: [[[f64; 2]; 3]; COUNT],
     robot_trail: Trail,
@@ -33,7 +35,7 @@ fn index(b: &Batch, rows: impl Iterator<Item = usize> + Clone) -> [TimeColumn; 2
 }
 
 impl Encoder {
-    pub fn new(rec: RecordingStream, prefix: String) -> Self {
+    pub fn new(rec: RecordingStream, prefix: String, paths: RobotPaths) -> Self {
         let half = CONE_DEG / 2.0;
         let cone_directions = ANGLES_DEG.map(|a| {
             [-half, 0.0, half].map(|off| {
@@ -44,6 +46,7 @@ impl Encoder {
         Encoder {
             rec,
             prefix,
+            paths,
             cone_directions,
             robot_trail: Trail::default(),
             target_trail: Trail::default(),
@@ -64,9 +67,11 @@ impl Encoder {
         self.send_strengths(&b)?;
         self.send_series(&b)?;
         let rows = self.robot_trail.extend(&centres);
-        self.send_trail(&b, "world/map/robot/trail", rows.recent, rows.past, robot_color(), None)?;
+        let (robot, color) = (format!("{}/trail", self.paths.robot), self.paths.robot_color);
+        self.send_trail(&b, &robot, rows.recent, rows.past, color, None)?;
         let rows = self.target_trail.extend(&b.targets);
-        self.send_trail(&b, "world/map/target/trail", rows.recent, rows.past, target_color(), Some(0.01))
+        let (target, color) = (format!("{}/trail", self.paths.target), self.paths.target_color);
+        self.send_trail(&b, &target, rows.recent, rows.past, color, Some(0.01))
     }
 
     fn send_robot(&self, b: &Batch, centres: &[[f32; 2]]) -> StreamResult {
@@ -75,12 +80,12 @@ impl Encoder {
         let headings: Vec<[f32; 2]> =
             b.poses.iter().map(|p| [(0.3 * p[2].cos()) as f32, (0.3 * p[2].sin()) as f32]).collect();
         self.rec.send_columns(
-            self.path("world/map/robot/footprint"),
+            self.path(&format!("{}/footprint", self.paths.robot)),
             index(b, 0..n),
             rerun::Ellipses2D::update_fields().with_centers(centres.to_vec()).columns(ones())?,
         )?;
         self.rec.send_columns(
-            self.path("world/map/robot/heading"),
+            self.path(&format!("{}/heading", self.paths.robot)),
             index(b, 0..n),
             rerun::Arrows2D::update_fields()
                 .with_vectors(headings)
@@ -118,7 +123,7 @@ impl Encoder {
             }
         }
         self.rec.send_columns(
-            self.path("world/map/robot/sonar"),
+            self.path(&format!("{}/sonar", self.paths.robot)),
             index(b, 0..n),
             rerun::LineStrips2D::update_fields()
                 .with_strips(strips)
@@ -130,7 +135,7 @@ impl Encoder {
     fn send_target(&self, b: &Batch) -> StreamResult {
         let n = b.len();
         self.rec.send_columns(
-            self.path("world/map/target"),
+            self.path(&self.paths.target),
             index(b, 0..n),
             rerun::Points2D::update_fields()
                 .with_positions(b.targets.clone())
@@ -163,7 +168,7 @@ impl Encoder {
         let tensors: Vec<rerun::components::TensorData> =
             b.strengths.chunks(rules).map(|q| q.to_vec().into()).collect();
         self.rec.send_columns(
-            self.path("rules/strength"),
+            self.path(&self.paths.rules),
             index(b, 0..n),
             rerun::BarChart::update_fields().with_many_values(tensors).columns(std::iter::repeat_n(1, n))?,
         )
@@ -172,7 +177,7 @@ impl Encoder {
     /// Every series under `plots/`, labelled (once) by its channel.
     fn send_series(&mut self, b: &Batch) -> StreamResult {
         for (channel, times, values) in &b.series {
-            let path = self.path(&format!("plots/{}", channel.name));
+            let path = self.path(&format!("{}/{}", self.paths.plots, channel.name));
             if self.labelled.insert(channel.name) {
                 let label = if channel.unit.is_empty() {
                     channel.label.to_string()

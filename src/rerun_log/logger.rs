@@ -9,8 +9,8 @@ use rerun::{Color, RecordingStream};
 use super::batch::Batch;
 use super::encoder::Encoder;
 use super::{
-    FLUSH_EVERY, RerunError, TIMELINE, WHEEL_LEFT_CMD, WHEEL_LEFT_MEASURED, WHEEL_RIGHT_CMD,
-    WHEEL_RIGHT_MEASURED, robot_color, target_color,
+    FLUSH_EVERY, RerunError, RobotPaths, TIMELINE, WHEEL_LEFT_CMD, WHEEL_LEFT_MEASURED, WHEEL_RIGHT_CMD,
+    WHEEL_RIGHT_MEASURED,
 };
 use crate::geometry::Point;
 use crate::nav::channels::RULE_STRENGTHS;
@@ -18,20 +18,28 @@ use crate::robot::ROBOT_RADIUS;
 use crate::sim::{ControlContext, Outcome, Plugin, Simulation};
 
 /// The logging plugin. Attach it after the controller so it sees this period's command and
-/// telemetry. Logging errors are kept (the first one) rather than stopping the simulation.
+/// telemetry. Logging errors are kept (the first one) rather than stopping the simulation. In a
+/// world of several robots each robot has its own entities (see [`RobotPaths::fleet`]).
 pub struct RerunLogger {
     rec: RecordingStream,
     /// Prefix of every entity path ("" for one robot; e.g. "no_memory/" to put two runs in one
     /// recording side by side).
     prefix: String,
-    batch: Batch,
+    /// Per robot, where its entities go, its buffered periods and its whole path.
+    robots: Vec<RobotLog>,
     encoder: Option<EncoderThread>,
-    full_path: Vec<[f32; 2]>,
     error: Option<RerunError>,
 }
 
-/// The channel to the encoder thread and the thread itself (which returns its first error).
-type EncoderThread = (mpsc::Sender<Batch>, JoinHandle<Result<(), RerunError>>);
+struct RobotLog {
+    paths: RobotPaths,
+    batch: Batch,
+    full_path: Vec<[f32; 2]>,
+}
+
+/// The channel to the encoder thread (batches by robot) and the thread itself (which returns its
+/// first error).
+type EncoderThread = (mpsc::Sender<(usize, Batch)>, JoinHandle<Result<(), RerunError>>);
 
 fn xy(p: Point) -> [f32; 2] {
     [p.x as f32, p.y as f32]
@@ -45,14 +53,7 @@ impl RerunLogger {
 
     /// Logs under `prefix` (e.g. `"memory_off/"`), so several runs share one recording.
     pub fn with_prefix(rec: RecordingStream, prefix: &str) -> Self {
-        RerunLogger {
-            rec,
-            prefix: prefix.to_string(),
-            batch: Batch::default(),
-            encoder: None,
-            full_path: Vec::new(),
-            error: None,
-        }
+        RerunLogger { rec, prefix: prefix.to_string(), robots: Vec::new(), encoder: None, error: None }
     }
 
     /// The first logging error, if any happened.
@@ -82,18 +83,22 @@ impl RerunLogger {
         }
     }
 
-    /// Hands the buffered periods to the encoder thread (started on first use).
-    fn hand_over(&mut self) {
-        if self.batch.len() == 0 {
+    /// Hands robot `i`'s buffered periods to the encoder thread (started on first use).
+    fn hand_over(&mut self, i: usize) {
+        if self.robots[i].batch.len() == 0 {
             return;
         }
-        let batch = std::mem::take(&mut self.batch);
+        let batch = std::mem::take(&mut self.robots[i].batch);
         if self.encoder.is_none() {
-            let (tx, rx) = mpsc::channel::<Batch>();
-            let mut encoder = Encoder::new(self.rec.clone(), self.prefix.clone());
+            let (tx, rx) = mpsc::channel::<(usize, Batch)>();
+            let mut encoders: Vec<Encoder> = self
+                .robots
+                .iter()
+                .map(|r| Encoder::new(self.rec.clone(), self.prefix.clone(), r.paths.clone()))
+                .collect();
             let spawned = std::thread::Builder::new().name("rerun_log encoder".into()).spawn(move || {
-                for batch in rx {
-                    encoder.send(batch)?;
+                for (i, batch) in rx {
+                    encoders[i].send(batch)?;
                 }
                 Ok::<(), RerunError>(())
             });
@@ -107,13 +112,15 @@ impl RerunLogger {
         }
         if let Some((tx, _)) = &self.encoder {
             // A send fails only if the thread has ended, i.e. with an error that join reports.
-            let _ = tx.send(batch);
+            let _ = tx.send((i, batch));
         }
     }
 
     /// Sends the rest and waits for the encoder thread; returns its first error.
     fn stop_encoder(&mut self) -> Result<(), RerunError> {
-        self.hand_over();
+        for i in 0..self.robots.len() {
+            self.hand_over(i);
+        }
         match self.encoder.take() {
             Some((tx, handle)) => {
                 drop(tx);
@@ -143,18 +150,21 @@ impl RerunLogger {
             &rerun::LineStrips2D::new(strips).with_radii(radii).with_colors([Color::from_rgb(210, 210, 210)]),
         )?;
         let r = ROBOT_RADIUS as f32;
-        self.rec.log_static(
-            self.path("world/map/robot/footprint"),
-            &rerun::Ellipses2D::update_fields().with_half_sizes([[r, r]]).with_colors([robot_color()]),
-        )?;
-        self.rec.log_static(
-            self.path("world/map/robot/heading"),
-            &rerun::Arrows2D::update_fields().with_colors([robot_color()]),
-        )?;
-        self.rec.log_static(
-            self.path("world/map/target"),
-            &rerun::Points2D::update_fields().with_colors([target_color()]).with_radii([0.12]),
-        )?;
+        for robot in &self.robots {
+            let p = &robot.paths;
+            self.rec.log_static(
+                self.path(&format!("{}/footprint", p.robot)),
+                &rerun::Ellipses2D::update_fields().with_half_sizes([[r, r]]).with_colors([p.robot_color]),
+            )?;
+            self.rec.log_static(
+                self.path(&format!("{}/heading", p.robot)),
+                &rerun::Arrows2D::update_fields().with_colors([p.robot_color]),
+            )?;
+            self.rec.log_static(
+                self.path(&p.target),
+                &rerun::Points2D::update_fields().with_colors([p.target_color]).with_radii([0.12]),
+            )?;
+        }
         // Movers only translate: each outline is logged once in its own frame, and each period
         // only moves that frame.
         for (i, m) in world.movers.iter().enumerate() {
@@ -177,18 +187,22 @@ impl RerunLogger {
 
     /// Copies this period's numbers; nothing is built or sent here.
     fn record_period(&mut self, ctx: &ControlContext<'_>) {
-        let sim = ctx.sim;
+        let (sim, i) = (ctx.sim, ctx.robot);
+        let Some(log) = self.robots.get_mut(i) else { return };
         let t = sim.time();
-        let robot = sim.robot();
-        let b = &mut self.batch;
+        let robot = sim.robot_of(i);
+        let b = &mut log.batch;
         b.times.push(t);
         b.steps.push(sim.step_count() as i64);
         b.poses.push([robot.position.x, robot.position.y, robot.heading]);
-        b.sonar.push(sim.sensors().sonar);
-        b.targets.push(xy(sim.target_position()));
-        b.mover_count = sim.world().movers.len();
-        b.movers.extend(sim.mover_positions().map(|at| [at.x as f32, at.y as f32, 0.0]));
-        let (cmd, odo) = (*ctx.command, sim.sensors().odometry);
+        b.sonar.push(sim.sensors_of(i).sonar);
+        b.targets.push(xy(sim.target_of(i)));
+        // The movers go with the first robot's batches (one robot drives every period).
+        if i == 0 {
+            b.mover_count = sim.world().movers.len();
+            b.movers.extend(sim.mover_positions().map(|at| [at.x as f32, at.y as f32, 0.0]));
+        }
+        let (cmd, odo) = (*ctx.command, sim.sensors_of(i).odometry);
         for (channel, v) in [
             (&WHEEL_LEFT_CMD, cmd.left),
             (&WHEEL_RIGHT_CMD, cmd.right),
@@ -201,15 +215,23 @@ impl RerunLogger {
             b.push_series(channel, t, v);
         }
         b.push_strengths(ctx.telemetry.array(&RULE_STRENGTHS));
-        self.full_path.push(xy(robot.position));
+        log.full_path.push(xy(robot.position));
         if b.len() >= FLUSH_EVERY {
-            self.hand_over();
+            self.hand_over(i);
         }
     }
 }
 
 impl Plugin for RerunLogger {
     fn on_start(&mut self, sim: &Simulation) {
+        let count = sim.robot_count();
+        self.robots = (0..count)
+            .map(|i| RobotLog {
+                paths: RobotPaths::of(i, count, sim.robot_name(i)),
+                batch: Batch::default(),
+                full_path: Vec::new(),
+            })
+            .collect();
         let r = self.log_static_world(sim);
         self.keep(r);
     }
@@ -222,15 +244,23 @@ impl Plugin for RerunLogger {
         let r = self.stop_encoder();
         self.keep(r);
         self.rec.set_duration_secs(TIMELINE, sim.time());
-        self.full_path.push(xy(sim.robot().position));
-        let path = std::mem::take(&mut self.full_path);
-        let r = self
-            .rec
-            .log_static(
-                self.path("world/map/robot/path"),
-                &rerun::LineStrips2D::new([path]).with_colors([robot_color()]),
-            )
-            .and_then(|()| self.rec.log(self.path("outcome"), &rerun::TextLog::new(outcome.summary())));
-        self.keep(r.map_err(RerunError::from));
+        for i in 0..self.robots.len() {
+            self.robots[i].full_path.push(xy(sim.robot_of(i).position));
+            let path = std::mem::take(&mut self.robots[i].full_path);
+            let p = &self.robots[i].paths;
+            let r = self.rec.log_static(
+                self.path(&format!("{}/path", p.robot)),
+                &rerun::LineStrips2D::new([path]).with_colors([p.robot_color]),
+            );
+            self.keep(r.map_err(RerunError::from));
+        }
+        let mut lines = vec![outcome.summary()];
+        if let Some(fleet) = &outcome.fleet {
+            lines.extend(fleet.robots.iter().map(|r| format!("{}: {}", r.name, r.outcome.summary())));
+        }
+        for line in lines {
+            let r = self.rec.log(self.path("outcome"), &rerun::TextLog::new(line));
+            self.keep(r.map_err(RerunError::from));
+        }
     }
 }

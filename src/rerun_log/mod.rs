@@ -93,10 +93,83 @@ fn color([r, g, b]: [u8; 3]) -> Color {
     Color::from_rgb(r, g, b)
 }
 
-fn robot_color() -> Color {
-    color(BLUE)
+/// Where one robot's entities go, and its colours.
+#[derive(Clone, Debug)]
+pub(crate) struct RobotPaths {
+    /// Footprint, heading, sonar cones, trail and path under it.
+    pub robot: String,
+    /// Its target (and the target's trail).
+    pub target: String,
+    /// Its series under it.
+    pub plots: String,
+    /// Its rules' firing strengths.
+    pub rules: String,
+    pub robot_color: Color,
+    pub target_color: Color,
 }
 
-fn target_color() -> Color {
-    color(RED)
+/// Distinct colours for the robots of a fleet (Tableau's palette, then a lighter round).
+const FLEET_COLORS: [[u8; 3]; 10] = [
+    [31, 119, 180],
+    [255, 127, 14],
+    [44, 160, 44],
+    [214, 39, 40],
+    [148, 103, 189],
+    [140, 86, 75],
+    [227, 119, 194],
+    [127, 127, 127],
+    [188, 189, 34],
+    [23, 190, 207],
+];
+
+impl RobotPaths {
+    /// The one robot of a one-robot world: `world/map/robot`, `world/map/target`, `plots`,
+    /// `rules/strength`.
+    pub fn single() -> Self {
+        RobotPaths {
+            robot: "world/map/robot".into(),
+            target: "world/map/target".into(),
+            plots: "plots".into(),
+            rules: "rules/strength".into(),
+            robot_color: color(BLUE),
+            target_color: color(RED),
+        }
+    }
+
+    /// Robot `index` of a fleet, named `name`: `world/map/robots/NAME` (its target under it as
+    /// `…/target`), `plots/NAME`, `rules/NAME/strength`, in a colour of its own.
+    pub fn fleet(index: usize, name: &str) -> Self {
+        let name = entity_name(name);
+        let [r, g, b] = FLEET_COLORS[index % FLEET_COLORS.len()];
+        let lighten = |c: u8| if index >= FLEET_COLORS.len() { c / 2 + 128 } else { c };
+        let robot_color = Color::from_rgb(lighten(r), lighten(g), lighten(b));
+        RobotPaths {
+            robot: format!("world/map/robots/{name}"),
+            target: format!("world/map/robots/{name}/target"),
+            plots: format!("plots/{name}"),
+            rules: format!("rules/{name}/strength"),
+            robot_color,
+            target_color: robot_color,
+        }
+    }
+
+    /// Robot `i`'s paths in a world of `count` robots.
+    pub fn of(i: usize, count: usize, name: &str) -> Self {
+        if count > 1 { Self::fleet(i, name) } else { Self::single() }
+    }
+}
+
+/// A robot's name as one part of an entity path: letters, digits, `_` and `-` kept, anything
+/// else `_`.
+pub fn entity_name(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
+
+/// The layout a world's recording opens with: [`blueprint::dashboard`] for one robot,
+/// [`blueprint::fleet`] for several.
+pub fn layout_for(world: &crate::world::World) -> Layout {
+    match world.robot_count() {
+        1 => blueprint::dashboard(""),
+        _ => blueprint::fleet(&world.robot_entries().iter().map(|r| r.name.clone()).collect::<Vec<_>>()),
+    }
 }

@@ -6,13 +6,16 @@ use rapier2d::prelude::*;
 use super::contacts::{EventLog, NearPairs};
 use super::drive::Drive;
 use super::metrics::MetricsRecorder;
-use super::{OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TARGET, sonar};
+use super::robots::{SimRobot, noise_seed};
+use super::{
+    OBSTACLES, ROBOT, SimConfig, SimError, Simulation, TAG_MOVER, TAG_OBSTACLE, TAG_ROBOT, TARGET, sonar,
+};
 use crate::robot::noise::{self, NoiseError};
 use crate::robot::{ROBOT_RADIUS, RobotSpec};
 use crate::robot::{Sensors, WheelCommand};
 use crate::telemetry::Telemetry;
 use crate::world::shapes::{self, GeometryError, vector};
-use crate::world::{Obstacle, World};
+use crate::world::{Motion, Obstacle, RobotEntry, World};
 
 /// What the sonars see and the robot bumps into, tagged with the world element it belongs to.
 fn solid(part: shapes::ConvexPart, tag: u128) -> ColliderBuilder {
@@ -54,11 +57,10 @@ fn add_movers(physics: &mut PhysicsWorld, world: &World) -> Result<Vec<RigidBody
         .collect()
 }
 
-/// The target: a kinematic marker that nothing collides with.
-fn add_target(physics: &mut PhysicsWorld, world: &World) -> RigidBodyHandle {
-    let body = physics.insert_body(
-        RigidBodyBuilder::kinematic_position_based().translation(vector(world.target.position(0.0))),
-    );
+/// A target: a kinematic marker that nothing collides with.
+fn add_target(physics: &mut PhysicsWorld, target: &Motion) -> RigidBodyHandle {
+    let body = physics
+        .insert_body(RigidBodyBuilder::kinematic_position_based().translation(vector(target.position(0.0))));
     let marker = ColliderBuilder::ball(0.05).sensor(true).collision_groups(InteractionGroups::new(
         TARGET,
         Group::NONE,
@@ -68,27 +70,35 @@ fn add_target(physics: &mut PhysicsWorld, world: &World) -> RigidBodyHandle {
     body
 }
 
-/// The robot: a dynamic disc that never sleeps (a slow robot would), on its two wheel joints.
+/// A robot: a dynamic disc that never sleeps (a slow robot would), on its two wheel joints.
+/// Among several robots each is also an obstacle to the others: their sonars see it and they
+/// bump into it (robot `index`'s tag).
 fn add_robot(
     physics: &mut PhysicsWorld,
-    world: &World,
+    start: &RobotEntry,
     spec: &RobotSpec,
     axes_tolerance: Option<f64>,
+    fleet: Option<usize>,
 ) -> (RigidBodyHandle, ColliderHandle, Drive) {
     let ground = physics.insert_body(RigidBodyBuilder::fixed());
     let chassis = physics.insert_body(
         RigidBodyBuilder::dynamic()
-            .translation(vector(world.robot.position))
-            .rotation(crate::geometry::physics_angle(world.robot.heading_deg.to_radians()) as Real)
+            .translation(vector(start.position))
+            .rotation(crate::geometry::physics_angle(start.heading_deg.to_radians()) as Real)
             .can_sleep(false)
             .ccd_enabled(true),
     );
+    let groups = match fleet {
+        None => InteractionGroups::new(ROBOT, OBSTACLES, InteractionTestMode::And),
+        Some(_) => InteractionGroups::new(ROBOT | OBSTACLES, ROBOT | OBSTACLES, InteractionTestMode::And),
+    };
     let collider = physics.insert_collider(
         ColliderBuilder::ball(ROBOT_RADIUS as Real)
             .mass(spec.mass as Real)
             .friction(0.3)
-            .collision_groups(InteractionGroups::new(ROBOT, OBSTACLES, InteractionTestMode::And))
-            .active_events(ActiveEvents::COLLISION_EVENTS),
+            .collision_groups(groups)
+            .active_events(ActiveEvents::COLLISION_EVENTS)
+            .user_data(fleet.map_or(0, |i| TAG_ROBOT | i as u128)),
         Some(chassis),
     );
     let drive = Drive::new(physics, ground, chassis, spec, axes_tolerance);
@@ -113,9 +123,6 @@ impl Simulation {
         physics.integration_parameters.dt = dt as Real;
         add_obstacles(&mut physics, &world.obstacles)?;
         let movers = add_movers(&mut physics, world)?;
-        let target_body = add_target(&mut physics, world);
-        let (chassis, robot_collider, drive) =
-            add_robot(&mut physics, world, &config.robot, (tolerance > 0.0).then_some(tolerance));
 
         // The scale is checked as the levels it multiplies are.
         let scale = noise::check_non_negative(config.noise_scale).map_err(|message| NoiseError {
@@ -125,36 +132,65 @@ impl Simulation {
         })?;
         let noise = config.noise.clone().or_else(|| world.noise.clone()).unwrap_or_default().scaled(scale);
         noise.validate()?;
-        let noise = super::noise::SensorNoise::new(noise, config.seed);
-        let start = world.robot.position;
+        let entries = world.robot_entries();
+        let fleet = entries.len() > 1;
+        let axes = (tolerance > 0.0).then_some(tolerance);
+        let robots = entries
+            .iter()
+            .enumerate()
+            .map(|(i, entry)| {
+                // Each robot's target, then its body: a one-robot world builds what it always has.
+                let target_body = add_target(&mut physics, &entry.target);
+                let (chassis, collider, drive) =
+                    add_robot(&mut physics, entry, &config.robot, axes, fleet.then_some(i));
+                SimRobot {
+                    name: entry.name.clone(),
+                    chassis,
+                    collider,
+                    drive,
+                    target_body,
+                    target: entry.target.clone(),
+                    near: NearPairs::default(),
+                    command: WheelCommand::default(),
+                    telemetry: Telemetry::default(),
+                    sensors: Sensors::default(),
+                    noise: super::noise::SensorNoise::new(noise.clone(), noise_seed(config.seed, i)),
+                    metrics: MetricsRecorder::new(entry.position, 0.0, 0.0, 0.0, 0.0),
+                    stop_requested: false,
+                    sensed_at: None,
+                    finish: None,
+                }
+            })
+            .collect();
         let mut sim = Simulation {
             world: world.clone(),
             steps_per_control: ((period / dt).round() as u64).max(1),
             config,
             physics,
-            chassis,
-            robot_collider,
-            drive,
+            robots,
             movers,
-            target_body,
             events: EventLog::default(),
-            near: NearPairs::default(),
             step: 0,
             time: 0.0,
-            command: WheelCommand::default(),
-            telemetry: Telemetry::default(),
-            sensors: Sensors::default(),
-            noise,
-            metrics: MetricsRecorder::new(start, 0.0, 0.0, 0.0, 0.0),
             finished: None,
-            stop_requested: false,
             started: false,
-            sensed_at: None,
         };
-        let d = sim.target_position().distance(start);
-        let obstacle_speed = world.movers.iter().map(|m| m.motion.speed_bound()).fold(0.0, f64::max);
-        sim.metrics = MetricsRecorder::new(start, d, sim.clearance(), obstacle_speed, sonar::MAX_RANGE);
-        sim.sensors = sim.read_sensors();
+        // Other robots are obstacles that move; their speed bounds how fast a clearance shrinks.
+        let mut obstacle_speed = world.movers.iter().map(|m| m.motion.speed_bound()).fold(0.0, f64::max);
+        if fleet {
+            obstacle_speed = obstacle_speed.max(FLEET_SPEED_BOUND);
+        }
+        for (i, entry) in entries.iter().enumerate() {
+            let d = sim.target_of(i).distance(entry.position);
+            let clearance = sim.clearance_of(i);
+            sim.robots[i].metrics =
+                MetricsRecorder::new(entry.position, d, clearance, obstacle_speed, sonar::MAX_RANGE);
+            sim.robots[i].sensors = sim.read_sensors(i);
+        }
         Ok(sim)
     }
 }
+
+/// How fast another robot may move, m/s, for the clearance's bound: twice the top wheel speed,
+/// which a robot pushed by another does not reach.
+const FLEET_SPEED_BOUND: f64 = 2.0 * crate::robot::MAX_WHEEL_SPEED;

@@ -8,7 +8,7 @@ use std::sync::Mutex;
 use rapier2d::prelude::*;
 
 use super::metrics::{Contact, ContactWith, MoverHit, RobotMotion};
-use super::{Simulation, TAG_MOVER};
+use super::{Simulation, TAG_MOVER, TAG_ROBOT};
 use crate::geometry::Point;
 
 /// The largest gap between the robot's disc and an obstacle that counts as touching, m.
@@ -52,33 +52,42 @@ impl Simulation {
             Ok(mut v) => std::mem::take(&mut *v),
             Err(_) => return,
         };
+        for i in 0..self.robots.len() {
+            self.record_contacts_of(i, &events);
+        }
+    }
+
+    /// Robot `i`'s pairs reported near or apart in this step's events, and its new touches.
+    fn record_contacts_of(&mut self, i: usize, events: &[CollisionEvent]) {
+        let me = self.robots[i].collider;
+        let near = &mut self.robots[i].near;
         for e in events {
             let (a, b) = (e.collider1(), e.collider2());
-            let other = if a == self.robot_collider {
+            let other = if a == me {
                 b
-            } else if b == self.robot_collider {
+            } else if b == me {
                 a
             } else {
                 continue;
             };
             if e.started() {
-                if !self.near.0.iter().any(|(h, _)| *h == other) {
-                    self.near.0.push((other, false));
+                if !near.0.iter().any(|(h, _)| *h == other) {
+                    near.0.push((other, false));
                 }
             } else {
-                self.near.0.retain(|(h, _)| *h != other);
+                near.0.retain(|(h, _)| *h != other);
             }
         }
-        if self.near.0.is_empty() {
+        if near.0.is_empty() {
             return;
         }
-        let (Some(robot), time) = (self.physics.colliders.get(self.robot_collider), self.time) else {
+        let (Some(robot), time) = (self.physics.colliders.get(me), self.time) else {
             return;
         };
-        let robot_now = self.robot();
+        let robot_now = self.robot_of(i);
         let p = robot_now.position;
         let mut hits = Vec::new();
-        for (other, touched) in self.near.0.iter_mut().filter(|(_, t)| !*t) {
+        for (other, touched) in self.robots[i].near.0.iter_mut().filter(|(_, t)| !*t) {
             let Some(co) = self.physics.colliders.get(*other) else { continue };
             let gap =
                 rapier2d::parry::query::distance(robot.position(), robot.shape(), co.position(), co.shape());
@@ -88,28 +97,39 @@ impl Simulation {
                 let index = (tag & u64::MAX as u128) as usize;
                 let with = if tag & TAG_MOVER != 0 {
                     ContactWith::Mover(index)
+                } else if tag & TAG_ROBOT != 0 {
+                    ContactWith::Robot(index)
                 } else {
                     ContactWith::Obstacle(index)
                 };
-                hits.push(Contact { time_s: time, with, robot_position: (p.x, p.y), mover: None });
+                hits.push(Contact {
+                    time_s: time,
+                    with,
+                    robot_position: (p.x, p.y),
+                    mover: None,
+                    robot: None,
+                });
             }
         }
         for mut c in hits {
-            if let ContactWith::Mover(i) = c.with {
-                c.mover = Some(self.mover_hit(i, &robot_now));
+            match c.with {
+                ContactWith::Mover(m) => c.mover = Some(self.mover_hit(i, m, &robot_now)),
+                ContactWith::Robot(r) => c.robot = Some(self.robots[r].name.clone()),
+                ContactWith::Obstacle(_) => {}
             }
-            self.metrics.contacts.push(c);
+            self.robots[i].metrics.contacts.push(c);
         }
     }
 
     /// How mover `i`'s hit came about (see [`MoverHit`]).
-    fn mover_hit(&self, i: usize, robot: &super::RobotState) -> MoverHit {
+    fn mover_hit(&self, robot_index: usize, i: usize, robot: &super::RobotState) -> MoverHit {
         let motion = &self.world.movers[i].motion;
         let bearing = |from: Point, heading: f64, at: Point| {
             crate::geometry::wrap_angle((at - from).angle() - heading).to_degrees()
         };
         let before = self.time - 2.0;
-        let (p0, h0) = self.metrics.pose_at(before).unwrap_or((robot.position, robot.heading));
+        let (p0, h0) =
+            self.robots[robot_index].metrics.pose_at(before).unwrap_or((robot.position, robot.heading));
         let speed = robot.velocity.dot(Point::from_angle(robot.heading));
         MoverHit {
             bearing_deg: bearing(robot.position, robot.heading, motion.position(self.time)),

@@ -13,11 +13,14 @@ pub enum ContactWith {
     Obstacle(usize),
     /// A moving obstacle, by its index in the world file.
     Mover(usize),
+    /// Another robot, by its index in the world's `robots` list (its name is in
+    /// [`Contact::robot`]).
+    Robot(usize),
 }
 
-/// One distinct contact: the robot's disc touched an obstacle or a mover (their gap was at most
-/// 1 mm), counted once until they part.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// One distinct contact: the robot's disc touched an obstacle, a mover or another robot (their
+/// gap was at most 1 mm), counted once until they part.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
     /// When the contact began, s.
     pub time_s: f64,
@@ -28,6 +31,9 @@ pub struct Contact {
     /// For a mover's hit, how it came about.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mover: Option<MoverHit>,
+    /// For another robot, its name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<String>,
 }
 
 /// What the robot did when a mover hit it.
@@ -144,9 +150,100 @@ pub struct Outcome {
     /// or back, ignoring commands within 1 mm/s of zero) per minute.
     #[serde(default)]
     pub reversals_per_min: f64,
+    /// In a world of several robots, each robot's outcome and the episode's counts; the fields
+    /// above are then the episode's (see [`Outcome::of_fleet`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fleet: Option<Fleet>,
+}
+
+/// The robots of an episode with several.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Fleet {
+    /// Each robot's outcome, in the world's order.
+    pub robots: Vec<RobotOutcome>,
+    /// How many reached their targets.
+    pub reached: usize,
+    /// How many reached their targets without any contact.
+    pub reached_without_contact: usize,
+    /// When the last robot reached its target, s (none unless every robot did).
+    pub makespan_s: Option<f64>,
+}
+
+/// One robot's part of an episode with several.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotOutcome {
+    /// The robot's name.
+    pub name: String,
+    /// Its contacts with static obstacles, movers and other robots.
+    pub contacts_static: usize,
+    /// See `contacts_static`.
+    pub contacts_mover: usize,
+    /// See `contacts_static`.
+    pub contacts_robot: usize,
+    /// Its outcome (`time_s`: when it reached its target or stopped, or the episode's end).
+    pub outcome: Outcome,
+}
+
+impl RobotOutcome {
+    /// Whether it reached its target without touching anything.
+    pub fn success(&self) -> bool {
+        self.outcome.reached && self.outcome.collisions == 0
+    }
 }
 
 impl Outcome {
+    /// The episode of several robots that ended at `time`: every robot reached (`reached`), the
+    /// episode's time, the sum of their paths and contacts (a contact between two robots counts
+    /// for both), every contact in time order, the smallest clearance, the largest final
+    /// distance, any robot's dead cycle among those that did not reach, the longest stretch
+    /// without progress, and the mean smoothness.
+    pub fn of_fleet(world: &str, time: f64, robots: Vec<(String, Outcome)>) -> Outcome {
+        let n = robots.len().max(1) as f64;
+        let all = || robots.iter().map(|(_, o)| o);
+        let mut contacts: Vec<Contact> = all().flat_map(|o| o.contacts.iter().cloned()).collect();
+        contacts.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        let reached = all().filter(|o| o.reached).count();
+        let makespan_s = (reached == robots.len()).then(|| all().map(|o| o.time_s).fold(0.0, f64::max));
+        let max = |f: fn(&Outcome) -> f64| all().map(f).fold(0.0, f64::max);
+        Outcome {
+            world: world.to_string(),
+            reached: reached == robots.len(),
+            time_s: time,
+            path_length_m: all().map(|o| o.path_length_m).sum(),
+            collisions: contacts.len(),
+            contacts,
+            min_clearance_m: all().map(|o| o.min_clearance_m).fold(f64::INFINITY, f64::min),
+            final_distance_m: max(|o| o.final_distance_m),
+            dead_cycle: all().any(|o| o.dead_cycle),
+            longest_no_progress_s: max(|o| o.longest_no_progress_s),
+            window_path_m: max(|o| o.window_path_m),
+            window_span_m: max(|o| o.window_span_m),
+            window_turn_rad: max(|o| o.window_turn_rad),
+            command_change_mps: all().map(|o| o.command_change_mps).sum::<f64>() / n,
+            reversals_per_min: all().map(|o| o.reversals_per_min).sum::<f64>() / n,
+            fleet: Some(Fleet {
+                reached,
+                reached_without_contact: all().filter(|o| o.reached && o.collisions == 0).count(),
+                makespan_s,
+                robots: robots
+                    .into_iter()
+                    .map(|(name, outcome)| {
+                        let count = |f: fn(&ContactWith) -> bool| {
+                            outcome.contacts.iter().filter(|c| f(&c.with)).count()
+                        };
+                        RobotOutcome {
+                            name,
+                            contacts_static: count(|w| matches!(w, ContactWith::Obstacle(_))),
+                            contacts_mover: count(|w| matches!(w, ContactWith::Mover(_))),
+                            contacts_robot: count(|w| matches!(w, ContactWith::Robot(_))),
+                            outcome,
+                        }
+                    })
+                    .collect(),
+            }),
+        }
+    }
+
     /// One line for people: `world: reached in 238.4 s, path 22.04 m, 0 contacts, min clearance
     /// 0.455 m` (and `, dead cycle` when trapped).
     pub fn summary(&self) -> String {
@@ -352,6 +449,7 @@ impl MetricsRecorder {
             final_distance_m: final_distance,
             dead_cycle: !reached && time - self.last_progress_time >= window,
             longest_no_progress_s: self.longest_no_progress,
+            fleet: None,
         }
     }
 }
@@ -436,6 +534,7 @@ mod tests {
             window_turn_rad: 0.0,
             command_change_mps: 0.0,
             reversals_per_min: 0.0,
+            fleet: None,
         };
         assert_eq!(
             o.summary(),

@@ -22,6 +22,7 @@ mod metrics;
 mod noise;
 mod plugin;
 mod recorder;
+mod robots;
 mod sensing;
 pub(crate) mod sonar;
 mod step;
@@ -29,8 +30,10 @@ pub mod trajectory;
 
 use rapier2d::prelude::*;
 
-pub use metrics::{Contact, ContactWith, HitCategory, MoverHit, Outcome, RING_VIEW_DEG, RobotMotion};
-pub use plugin::{ControlContext, DriverPlugin, Plugin};
+pub use metrics::{
+    Contact, ContactWith, Fleet, HitCategory, MoverHit, Outcome, RING_VIEW_DEG, RobotMotion, RobotOutcome,
+};
+pub use plugin::{ControlContext, DriverPlugin, FleetPlugin, Plugin};
 pub use recorder::{Recorder, Snapshot};
 
 use crate::geometry::Point;
@@ -39,9 +42,7 @@ use crate::robot::{Odometry, RobotSpec, Sensors, WHEEL_BASE, WheelCommand};
 use crate::telemetry::Telemetry;
 use crate::world::World;
 use crate::world::shapes::GeometryError;
-use contacts::{EventLog, NearPairs};
-use drive::Drive;
-use metrics::MetricsRecorder;
+use contacts::EventLog;
 
 /// Collision groups: what sonars see (obstacles and movers), the robot, the target marker.
 const OBSTACLES: Group = Group::GROUP_1;
@@ -51,6 +52,7 @@ const TARGET: Group = Group::GROUP_3;
 /// Tags in colliders' `user_data`: which world element a collider belongs to.
 const TAG_OBSTACLE: u128 = 1 << 64;
 const TAG_MOVER: u128 = 2 << 64;
+const TAG_ROBOT: u128 = 4 << 64;
 
 /// How far the wheel axes may lag the heading by default, rad ([`SimConfig::wheel_axes_tolerance`]).
 pub const DEFAULT_WHEEL_AXES_TOLERANCE: f64 = 1e-3;
@@ -155,29 +157,19 @@ pub struct Simulation {
     world: World,
     config: SimConfig,
     physics: PhysicsWorld,
-    chassis: RigidBodyHandle,
-    robot_collider: ColliderHandle,
-    drive: Drive,
+    /// The world's robots, in its order (one for a world of one).
+    robots: Vec<robots::SimRobot>,
     movers: Vec<RigidBodyHandle>,
-    target_body: RigidBodyHandle,
     events: EventLog,
-    near: NearPairs,
     steps_per_control: u64,
     step: u64,
     time: f64,
-    command: WheelCommand,
-    telemetry: Telemetry,
-    sensors: Sensors,
-    noise: noise::SensorNoise,
-    metrics: MetricsRecorder,
     finished: Option<Outcome>,
-    stop_requested: bool,
     started: bool,
-    /// The physics step at which the sensors were last read (once per control period).
-    sensed_at: Option<u64>,
 }
 
-/// What the simulation lets plugins and loggers read.
+/// What the simulation lets plugins and loggers read. The accessors without an index read the
+/// first robot (the only one of a one-robot world); those ending in `_of` read robot `i`.
 impl Simulation {
     /// The world being simulated.
     pub fn world(&self) -> &World {
@@ -203,23 +195,49 @@ impl Simulation {
     pub fn control_dt(&self) -> f64 {
         self.steps_per_control as f64 * self.config.physics_dt
     }
+    /// How many robots the world has.
+    pub fn robot_count(&self) -> usize {
+        self.robots.len()
+    }
+    /// Robot `i`'s name (`robot` in a one-robot world).
+    pub fn robot_name(&self, i: usize) -> &str {
+        &self.robots[i].name
+    }
+    /// Whether robot `i` has finished (reached its target, or stopped): it is no longer
+    /// controlled and stands where it is, still an obstacle to the others.
+    pub fn robot_finished(&self, i: usize) -> bool {
+        self.robots[i].finish.is_some()
+    }
     /// The sensor readings of the latest control period, as the robot's sensors reported them
     /// (with their noise, if any).
     pub fn sensors(&self) -> &Sensors {
-        &self.sensors
+        self.sensors_of(0)
+    }
+    /// Robot `i`'s readings of the latest control period.
+    pub fn sensors_of(&self, i: usize) -> &Sensors {
+        &self.robots[i].sensors
     }
     /// The sensors' stated error model, as a datasheet gives it (scaled by the noise scale),
-    /// not the errors drawn: exact sensors have the default (all zero) model.
+    /// not the errors drawn: exact sensors have the default (all zero) model. Every robot's
+    /// sensors share it (each draws its own errors).
     pub fn sensor_model(&self) -> &crate::robot::noise::NoiseModel {
-        self.noise.model()
+        self.robots[0].noise.model()
     }
     /// The wheel command in force.
     pub fn command(&self) -> WheelCommand {
-        self.command
+        self.command_of(0)
+    }
+    /// Robot `i`'s wheel command in force.
+    pub fn command_of(&self, i: usize) -> WheelCommand {
+        self.robots[i].command
     }
     /// What the controller published in the latest control period.
     pub fn telemetry(&self) -> &Telemetry {
-        &self.telemetry
+        self.telemetry_of(0)
+    }
+    /// What robot `i`'s controller published in the latest control period.
+    pub fn telemetry_of(&self, i: usize) -> &Telemetry {
+        &self.robots[i].telemetry
     }
     /// The Rapier world, read-only (for loggers and tests that inspect the physics).
     pub fn physics(&self) -> &PhysicsWorld {
@@ -239,7 +257,12 @@ impl Simulation {
 
     /// Ground truth of the robot, from the rigid body.
     pub fn robot(&self) -> RobotState {
-        let b = &self.physics.bodies[self.chassis];
+        self.robot_of(0)
+    }
+
+    /// Ground truth of robot `i`, from its rigid body.
+    pub fn robot_of(&self, i: usize) -> RobotState {
+        let b = &self.physics.bodies[self.robots[i].chassis];
         let (p, v) = (b.translation(), b.linvel());
         RobotState {
             position: Point::new(p.x as f64, p.y as f64),
@@ -251,7 +274,12 @@ impl Simulation {
 
     /// Where the target is now.
     pub fn target_position(&self) -> Point {
-        let p = self.physics.bodies[self.target_body].translation();
+        self.target_of(0)
+    }
+
+    /// Where robot `i`'s target is now.
+    pub fn target_of(&self, i: usize) -> Point {
+        let p = self.physics.bodies[self.robots[i].target_body].translation();
         Point::new(p.x as f64, p.y as f64)
     }
 
@@ -265,7 +293,12 @@ impl Simulation {
 
     /// Wheel speeds measured on the body: the ground velocity at each wheel along the heading.
     pub fn odometry(&self) -> Odometry {
-        let r = self.robot();
+        self.odometry_of(0)
+    }
+
+    /// Robot `i`'s wheel speeds measured on its body.
+    pub fn odometry_of(&self, i: usize) -> Odometry {
+        let r = self.robot_of(i);
         let forward = r.velocity.x * r.heading.cos() + r.velocity.y * r.heading.sin();
         let spin = r.yaw_rate * WHEEL_BASE / 2.0;
         Odometry { left: forward - spin, right: forward + spin }

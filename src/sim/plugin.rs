@@ -12,6 +12,9 @@ use crate::telemetry::Telemetry;
 pub struct ControlContext<'a> {
     /// The simulation, read-only: time, this period's sensors, ground truth, the world.
     pub sim: &'a Simulation,
+    /// Which robot this call is for: in a world of several robots the plugins run once per
+    /// robot still driving each period, in the world's order (always 0 in a world of one).
+    pub robot: usize,
     /// The wheel command to apply until the next period; starts as the previous one. Plugins run
     /// in the order given, so a later plugin sees (and may override) an earlier one's command.
     pub command: &'a mut WheelCommand,
@@ -38,7 +41,7 @@ impl ControlContext<'_> {
     /// time and the control period, and the command, telemetry and stop it may set.
     pub fn robot_view(&mut self) -> RobotContext<'_> {
         RobotContext {
-            sensors: self.sim.sensors(),
+            sensors: self.sim.sensors_of(self.robot),
             sonar_noise: &self.sim.sensor_model().sonar,
             time: self.sim.time(),
             control_period: self.sim.control_dt(),
@@ -51,18 +54,40 @@ impl ControlContext<'_> {
 
 /// A [`Driver`] on the simulated robot: the plugin that hands it its robot's view each control
 /// period and nothing else. `DriverPlugin(&mut navigator)` lends one, `DriverPlugin(boxed)`
-/// owns one.
+/// owns one. It drives the first robot (the only one of a one-robot world); [`FleetPlugin`]
+/// drives several.
 pub struct DriverPlugin<D>(pub D);
+
+fn datasheet(sim: &Simulation) -> Datasheet {
+    Datasheet { sonar_noise: sim.sensor_model().sonar.clone(), control_period: sim.control_dt() }
+}
 
 impl<D: Driver> Plugin for DriverPlugin<D> {
     fn on_start(&mut self, sim: &Simulation) {
-        self.0.on_start(&Datasheet {
-            sonar_noise: sim.sensor_model().sonar.clone(),
-            control_period: sim.control_dt(),
-        });
+        self.0.on_start(&datasheet(sim));
     }
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
-        self.0.on_control(&mut ctx.robot_view());
+        if ctx.robot == 0 {
+            self.0.on_control(&mut ctx.robot_view());
+        }
+    }
+}
+
+/// One [`Driver`] per robot, in the world's order: each sees only its own robot's view (the
+/// others only through its sonars). A robot beyond the list is not driven.
+pub struct FleetPlugin(pub Vec<Box<dyn Driver + Send>>);
+
+impl Plugin for FleetPlugin {
+    fn on_start(&mut self, sim: &Simulation) {
+        let sheet = datasheet(sim);
+        for d in &mut self.0 {
+            d.on_start(&sheet);
+        }
+    }
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        if let Some(d) = self.0.get_mut(ctx.robot) {
+            d.on_control(&mut ctx.robot_view());
+        }
     }
 }
 

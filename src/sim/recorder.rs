@@ -38,7 +38,7 @@ impl Snapshot {
 }
 
 /// Records a [`Snapshot`] every control period, after the plugins before it in the list have
-/// commanded the wheels.
+/// commanded the wheels: the first robot's in a world of several.
 #[derive(Clone, Debug, Default)]
 pub struct Recorder {
     /// One snapshot per control period.
@@ -133,6 +133,10 @@ fn column_name(c: &Channel) -> String {
 
 impl Plugin for Recorder {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        // The first robot's (the only one of a one-robot world).
+        if ctx.robot != 0 {
+            return;
+        }
         let sim: &Simulation = ctx.sim;
         self.snapshots.push(Snapshot {
             time: sim.time(),

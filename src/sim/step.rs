@@ -4,6 +4,7 @@
 use rapier2d::prelude::*;
 
 use super::plugin::{ControlContext, Plugin};
+use super::robots::Finish;
 use super::{Outcome, Simulation, WheelCommand};
 use crate::world::Motion;
 use crate::world::shapes::vector;
@@ -23,8 +24,8 @@ impl Simulation {
             self.control_period(plugins);
         }
         self.advance_physics();
-        let distance = self.measure(plugins);
-        !self.end_if_over(plugins, distance)
+        self.measure(plugins);
+        !self.end_if_over(plugins)
     }
 
     /// Runs the episode to its end and returns the outcome.
@@ -39,30 +40,39 @@ impl Simulation {
     /// [`advance_period`](Self::advance_period) applies it. The readings are those a
     /// [`DriverPlugin`](super::DriverPlugin) would get in [`step`](Self::step): the same noise
     /// draws, once per period (calling this again in the same period returns the same readings).
+    /// In a world of several robots these are the first robot's (every robot reads its sensors).
     pub fn sense_period(&mut self) -> &super::Sensors {
-        if self.sensed_at != Some(self.step) {
-            self.sensors = self.read_sensors();
-            self.sensed_at = Some(self.step);
+        for i in 0..self.robots.len() {
+            self.sense_robot(i);
         }
-        &self.sensors
+        &self.robots[0].sensors
     }
 
-    /// One whole control period under `command`: this period's readings (read now unless
-    /// [`sense_period`](Self::sense_period) already has), the plugins' control with `command` as
-    /// the command so far (a later plugin may still override it, as in [`step`](Self::step)), then
-    /// the physics steps up to the next period or the end of the episode. With the command a
-    /// driver would have set, the episode is the one [`step`](Self::step) runs with that driver,
-    /// bit for bit. Returns `false` once the episode has ended.
+    /// Robot `i`'s readings of this period, read once.
+    fn sense_robot(&mut self, i: usize) {
+        if self.robots[i].sensed_at != Some(self.step) && self.robots[i].finish.is_none() {
+            self.robots[i].sensors = self.read_sensors(i);
+            self.robots[i].sensed_at = Some(self.step);
+        }
+    }
+
+    /// One whole control period under `command` (the first robot's): this period's readings
+    /// (read now unless [`sense_period`](Self::sense_period) already has), the plugins' control
+    /// with `command` as the command so far (a later plugin may still override it, as in
+    /// [`step`](Self::step)), then the physics steps up to the next period or the end of the
+    /// episode. With the command a driver would have set, the episode is the one
+    /// [`step`](Self::step) runs with that driver, bit for bit. Returns `false` once the episode
+    /// has ended.
     pub fn advance_period(&mut self, command: WheelCommand, plugins: &mut [&mut dyn Plugin]) -> bool {
         if !self.begin(plugins) {
             return false;
         }
         self.sense_period();
-        self.run_control_plugins(command, plugins);
+        self.run_control_plugins(Some(command), plugins);
         loop {
             self.advance_physics();
-            let distance = self.measure(plugins);
-            if self.end_if_over(plugins, distance) {
+            self.measure(plugins);
+            if self.end_if_over(plugins) {
                 return false;
             }
             if self.step.is_multiple_of(self.steps_per_control) {
@@ -88,80 +98,130 @@ impl Simulation {
     /// Fresh sensor readings, then each plugin in turn with the command so far.
     fn control_period(&mut self, plugins: &mut [&mut dyn Plugin]) {
         self.sense_period();
-        self.run_control_plugins(self.command, plugins);
+        self.run_control_plugins(None, plugins);
     }
 
-    /// Each plugin in turn, starting from `command`, with this period's readings.
-    fn run_control_plugins(&mut self, mut command: WheelCommand, plugins: &mut [&mut dyn Plugin]) {
-        let mut telemetry = std::mem::take(&mut self.telemetry);
-        telemetry.clear();
-        let mut stop = false;
-        for p in plugins.iter_mut() {
-            p.on_control(&mut ControlContext {
-                sim: self,
-                command: &mut command,
-                telemetry: &mut telemetry,
-                stop: &mut stop,
-            });
+    /// For each robot still driving, each plugin in turn, starting from its command in force
+    /// (the first robot's from `first`, when given), with this period's readings.
+    fn run_control_plugins(&mut self, first: Option<WheelCommand>, plugins: &mut [&mut dyn Plugin]) {
+        for robot in 0..self.robots.len() {
+            if self.robots[robot].finish.is_some() {
+                continue;
+            }
+            let mut command = match (robot, first) {
+                (0, Some(c)) => c,
+                _ => self.robots[robot].command,
+            };
+            let mut telemetry = std::mem::take(&mut self.robots[robot].telemetry);
+            telemetry.clear();
+            let mut stop = false;
+            for p in plugins.iter_mut() {
+                p.on_control(&mut ControlContext {
+                    sim: self,
+                    robot,
+                    command: &mut command,
+                    telemetry: &mut telemetry,
+                    stop: &mut stop,
+                });
+            }
+            let r = &mut self.robots[robot];
+            r.command = command;
+            r.metrics.command(command);
+            r.telemetry = telemetry;
+            r.stop_requested |= stop;
         }
-        self.command = command;
-        self.metrics.command(command);
-        self.telemetry = telemetry;
-        self.stop_requested |= stop;
     }
 
-    /// The wheels, the movers and the target towards the next step's time, and Rapier's step.
+    /// The wheels, the movers and the targets towards the next step's time, and Rapier's step.
     fn advance_physics(&mut self) {
         let dt = self.config.physics_dt;
-        self.drive.apply(&mut self.physics, self.command, dt as Real);
+        for r in &mut self.robots {
+            r.drive.apply(&mut self.physics, r.command, dt as Real);
+        }
         let next = self.time + dt;
         for (body, m) in self.movers.iter().zip(&self.world.movers) {
             set_kinematic(&mut self.physics, *body, &m.motion, next);
         }
-        set_kinematic(&mut self.physics, self.target_body, &self.world.target, next);
+        for r in &self.robots {
+            set_kinematic(&mut self.physics, r.target_body, &r.target, next);
+        }
         self.physics.step_with_events(&(), &self.events);
         self.step += 1;
         self.time = self.step as f64 * dt;
         self.record_contacts();
     }
 
-    /// The episode's measures after the step; returns the distance to the target.
-    fn measure(&mut self, plugins: &mut [&mut dyn Plugin]) -> f64 {
-        let r = self.robot();
-        let distance = self.target_position().distance(r.position);
-        let clearance = self
-            .metrics
-            .clearance_may_set_minimum(r.position, self.time)
-            .then(|| self.clearance_near(self.metrics.last_clearance()));
-        self.metrics.update(self.time, r.position, r.heading, distance, clearance);
+    /// The episode's measures after the step, for each robot still driving.
+    fn measure(&mut self, plugins: &mut [&mut dyn Plugin]) {
+        for i in 0..self.robots.len() {
+            if self.robots[i].finish.is_some() {
+                continue;
+            }
+            let r = self.robot_of(i);
+            let distance = self.target_of(i).distance(r.position);
+            let metrics = &self.robots[i].metrics;
+            let clearance = metrics
+                .clearance_may_set_minimum(r.position, self.time)
+                .then(|| self.clearance_near(i, metrics.last_clearance()));
+            self.robots[i].metrics.update(self.time, r.position, r.heading, distance, clearance);
+        }
         for p in plugins.iter_mut() {
             p.on_step(self);
         }
-        distance
     }
 
-    /// Ends the episode if the target is reached, the time is up, a plugin asked, or (when so
-    /// configured) the robot touched something. Returns whether it ended.
-    fn end_if_over(&mut self, plugins: &mut [&mut dyn Plugin], distance: f64) -> bool {
-        let reached = distance <= self.world.reach_radius;
-        let over = (reached && self.config.stop_at_target)
-            || self.time >= self.time_limit() - 1e-9
-            || self.stop_requested
-            || (self.config.stop_at_contact && !self.metrics.contacts.is_empty());
+    /// Ends each robot's part that is over (its target reached, a plugin asked it to stop, or
+    /// when so configured it touched something), and the episode once every robot's is or the
+    /// time is up. Returns whether the episode ended.
+    fn end_if_over(&mut self, plugins: &mut [&mut dyn Plugin]) -> bool {
+        let time_up = self.time >= self.time_limit() - 1e-9;
+        let fleet = self.robots.len() > 1;
+        for i in 0..self.robots.len() {
+            if self.robots[i].finish.is_some() {
+                continue;
+            }
+            let distance = self.target_of(i).distance(self.robot_of(i).position);
+            let r = &mut self.robots[i];
+            let reached = distance <= self.world.reach_radius;
+            let over = (reached && self.config.stop_at_target)
+                || time_up
+                || r.stop_requested
+                || (self.config.stop_at_contact && !r.metrics.contacts.is_empty());
+            if over {
+                r.finish = Some(Finish { time: self.time, reached, distance });
+                if fleet {
+                    // It stands where it is from now on, an obstacle to the others.
+                    r.command = WheelCommand::default();
+                }
+            }
+        }
+        let over = self.robots.iter().all(|r| r.finish.is_some());
         if over {
-            let outcome = self.metrics.outcome(
-                &self.world.name,
-                reached,
-                self.time,
-                distance,
-                self.config.dead_cycle_window,
-            );
+            let outcome = self.outcome_now();
             for p in plugins.iter_mut() {
                 p.on_finish(self, &outcome);
             }
             self.finished = Some(outcome);
         }
         over
+    }
+
+    /// The episode's outcome: the robot's, or for several robots each one's and the episode's.
+    fn outcome_now(&self) -> Outcome {
+        let window = self.config.dead_cycle_window;
+        let outcomes: Vec<Outcome> = self
+            .robots
+            .iter()
+            .map(|r| {
+                let f = r.finish.unwrap_or(Finish { time: self.time, reached: false, distance: f64::NAN });
+                r.metrics.outcome(&self.world.name, f.reached, f.time, f.distance, window)
+            })
+            .collect();
+        if outcomes.len() == 1 {
+            return outcomes.into_iter().next().unwrap_or_else(|| unreachable!());
+        }
+        let names = self.robots.iter().map(|r| r.name.clone());
+        Outcome::of_fleet(&self.world.name, self.time, names.zip(outcomes).collect())
     }
 }
 

@@ -19,6 +19,10 @@ pub struct InputRecorder {
 
 impl Plugin for InputRecorder {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        // The first robot's (the only one of a one-robot world).
+        if ctx.robot != 0 {
+            return;
+        }
         let t = &*ctx.telemetry;
         let get = |channel: &Channel| t.get(channel).unwrap_or(f64::NAN);
         let u = channels::INPUTS.map(get);

@@ -100,6 +100,10 @@ impl Supervisor {
 
 impl Plugin for Supervisor {
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        // The first robot's (the only one of a one-robot world).
+        if ctx.robot != 0 {
+            return;
+        }
         let sim = ctx.sim;
         let s = *sim.sensors();
         let robot = sim.robot();

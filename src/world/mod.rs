@@ -23,6 +23,7 @@
 //! ```
 
 mod checked;
+mod file;
 mod motion;
 pub(crate) mod shapes;
 mod validate;
@@ -110,47 +111,71 @@ pub struct RobotStart {
     pub heading_deg: f64,
 }
 
-/// A world: the robot's start, the target, obstacles, movers and the episode's limits.
+/// One robot of a world with several (`robots: [...]`): its name, start, target and, if it does
+/// not use the run's, its own controller.
+///
+/// ```ron
+/// (name: "north", position: (0.0, 3.0), heading_deg: -90.0, target: Fixed((0.0, -3.0)),
+///  controller: Some("robust")),
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename = "Robot", deny_unknown_fields)]
+pub struct RobotEntry {
+    /// The robot's name: its entity path in recordings, its line in summaries.
+    pub name: String,
+    /// The robot's centre at the start, m.
+    pub position: Point,
+    /// Heading at the start, degrees counter-clockwise from +x.
+    #[serde(default, deserialize_with = "finite")]
+    pub heading_deg: f64,
+    /// Where its target is, and how it moves.
+    pub target: Motion,
+    /// Its controller by name (as `--controller` takes it); the run's when none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<String>,
+    /// A RON file of its controller's settings, relative to the world file's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller_config: Option<std::path::PathBuf>,
+}
+
+impl RobotEntry {
+    /// Where it starts, as a one-robot world writes it.
+    pub fn start(&self) -> RobotStart {
+        RobotStart { position: self.position, heading_deg: self.heading_deg }
+    }
+}
+
+/// A world: the robot's start, the target, obstacles, movers and the episode's limits. A world
+/// of several robots lists them in `robots` and writes neither `robot` nor `target`; `robot` and
+/// `target` are then its first robot's (so everything that looks at one robot sees that one).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "file::WorldFile", into = "file::WorldFile")]
 pub struct World {
     /// The world's name.
     pub name: String,
-    /// Where the robot starts.
+    /// Where the robot starts (the first robot's start in a world of several).
     pub robot: RobotStart,
-    /// Where the target is, and how it moves.
+    /// Where the target is, and how it moves (the first robot's).
     pub target: Motion,
-    #[serde(default)]
+    /// The robots of a world of several, each with its start and target; empty for a world of
+    /// one (`robot` and `target`).
+    pub robots: Vec<RobotEntry>,
     /// Static obstacles.
     pub obstacles: Vec<Obstacle>,
-    #[serde(default)]
     /// Moving obstacles.
     pub movers: Vec<Mover>,
     /// Episode length limit, s.
-    #[serde(default = "default_time_limit", deserialize_with = "positive")]
     pub time_limit: f64,
     /// The target counts as reached when the robot's centre is this close to it, m.
-    #[serde(default = "default_reach_radius", deserialize_with = "positive")]
     pub reach_radius: f64,
     /// A demonstration path for supervised learning (Fig 10), if the world has one.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub expert_path: Vec<Point>,
     /// A published shortest path from the start to the target, if the world comes with one
     /// (BARN's `path_N.npy`): reported beside our planner's, never used to drive.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub reference_path: Vec<Point>,
     /// How the robot's sensors err in this world (none: exact sensing). A `--noise` option or
     /// [`crate::sim::SimConfig::noise`] overrides it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise: Option<crate::robot::noise::NoiseModel>,
-}
-
-fn default_time_limit() -> f64 {
-    900.0
-}
-
-fn default_reach_radius() -> f64 {
-    0.2
 }
 
 impl RonFile for World {
@@ -167,6 +192,37 @@ impl RonFile for World {
 }
 
 impl World {
+    /// Every robot of the world, in order: the `robots` list, or the one robot of `robot` and
+    /// `target` (named `robot`).
+    pub fn robot_entries(&self) -> Vec<RobotEntry> {
+        if !self.robots.is_empty() {
+            return self.robots.clone();
+        }
+        vec![RobotEntry {
+            name: "robot".into(),
+            position: self.robot.position,
+            heading_deg: self.robot.heading_deg,
+            target: self.target.clone(),
+            controller: None,
+            controller_config: None,
+        }]
+    }
+
+    /// How many robots the world has.
+    pub fn robot_count(&self) -> usize {
+        self.robots.len().max(1)
+    }
+
+    /// The world with robot `i` alone in it (its start and target as `robot` and `target`):
+    /// what its own optimal path is planned on.
+    pub fn robot_alone(&self, i: usize) -> World {
+        let mut w = self.clone();
+        if let Some(r) = self.robots.get(i) {
+            (w.robot, w.target, w.robots) = (r.start(), r.target.clone(), Vec::new());
+        }
+        w
+    }
+
     /// Checks what the parser cannot: shapes that make sense, a robot and a target that are not
     /// inside obstacles, movers that do not start on the robot.
     pub fn validate(&self) -> Result<(), WorldError> {

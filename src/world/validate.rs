@@ -28,6 +28,8 @@ pub enum Place {
     ExpertPath,
     /// The reference path.
     ReferencePath,
+    /// A robot of the `robots` list, by index.
+    Robots(usize),
 }
 
 impl std::fmt::Display for Place {
@@ -41,6 +43,7 @@ impl std::fmt::Display for Place {
             Place::ReachRadius => write!(f, "reach_radius"),
             Place::ExpertPath => write!(f, "expert_path"),
             Place::ReferencePath => write!(f, "reference_path"),
+            Place::Robots(i) => write!(f, "robots {i}"),
         }
     }
 }
@@ -116,6 +119,47 @@ pub enum WorldError {
     #[error("the expert path needs at least 2 points, found {0}")]
     /// An expert path of one point.
     ShortExpertPath(usize),
+    /// What is wrong with one robot of the `robots` list (its start or target).
+    #[error("robot {index} (`{name}`): {source}")]
+    InRobot {
+        /// Its index in the list.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        source: Box<WorldError>,
+    },
+    /// Two robots of the list share a name.
+    #[error("robot {index}: the name `{name}` is taken by robot {first}")]
+    DuplicateRobotName {
+        /// The second robot's index.
+        index: usize,
+        /// The first one's.
+        first: usize,
+        /// The name.
+        name: String,
+    },
+    /// Two robots start overlapping.
+    #[error(
+        "robot {index} (`{name}`) starts {distance:.3} m from robot {other} (`{other_name}`): their discs (radius {ROBOT_RADIUS} m) overlap"
+    )]
+    RobotsOverlap {
+        /// The later robot's index.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// The earlier robot's index.
+        other: usize,
+        /// Its name.
+        other_name: String,
+        /// The distance between their centres, m.
+        distance: f64,
+    },
+    /// A world built in code whose `robot` or `target` is not its first robot's.
+    #[error(
+        "a world with a `robots` list must have the first robot's start and target as `robot` and `target`"
+    )]
+    FirstRobotMismatch,
 }
 
 impl WorldError {
@@ -131,6 +175,7 @@ impl WorldError {
                 Place::ReachRadius => locate::locate(text, "reach_radius", None),
                 Place::ExpertPath => locate::locate(text, "expert_path", None),
                 Place::ReferencePath => locate::locate(text, "reference_path", None),
+                Place::Robots(i) => locate::locate(text, "robots", Some(*i)),
             },
             WorldError::BadObstacle { index, .. } => locate::locate(text, "obstacles", Some(*index)),
             WorldError::BadMover { index, .. } => locate::locate(text, "movers", Some(*index)),
@@ -140,6 +185,10 @@ impl WorldError {
             WorldError::TargetInsideObstacle { .. } => locate::locate(text, "target", None),
             WorldError::ShortExpertPath(_) => locate::locate(text, "expert_path", None),
             WorldError::BadNoise(_) => locate::locate(text, "noise", None),
+            WorldError::InRobot { index, .. }
+            | WorldError::DuplicateRobotName { index, .. }
+            | WorldError::RobotsOverlap { index, .. } => locate::locate(text, "robots", Some(*index)),
+            WorldError::FirstRobotMismatch => locate::locate(text, "robots", Some(0)),
         }
     }
 }
@@ -220,6 +269,14 @@ fn check_values(world: &World) -> Result<(), WorldError> {
     points(Place::Robot, "position", &[world.robot.position], 1)?;
     Finite::check(world.robot.heading_deg).map_err(bad(Place::Robot, "heading_deg"))?;
     motion(Place::Target, &world.target)?;
+    for (i, r) in world.robots.iter().enumerate() {
+        points(Place::Robots(i), "position", &[r.position], 1)?;
+        Finite::check(r.heading_deg).map_err(bad(Place::Robots(i), "heading_deg"))?;
+        motion(Place::Robots(i), &r.target)?;
+        if r.name.trim().is_empty() {
+            return Err(bad(Place::Robots(i), "name")("a robot needs a name".into()));
+        }
+    }
     for (i, o) in world.obstacles.iter().enumerate() {
         shape(Place::Obstacle(i), o)?;
     }
@@ -250,7 +307,28 @@ pub(super) fn validate(world: &World) -> Result<(), WorldError> {
             })
         })
         .collect::<Result<_, _>>()?;
-    let start = world.robot.position;
+    if world.robots.is_empty() {
+        check_robot(world, &parts, world.robot.position, &world.target)?;
+    } else {
+        let first = &world.robots[0];
+        if world.robot != first.start() || world.target != first.target {
+            return Err(WorldError::FirstRobotMismatch);
+        }
+        check_fleet(world, &parts)?;
+    }
+    if !world.expert_path.is_empty() && world.expert_path.len() < 2 {
+        return Err(WorldError::ShortExpertPath(world.expert_path.len()));
+    }
+    Ok(())
+}
+
+/// The checks of one robot's start and target against the obstacles and movers.
+fn check_robot(
+    world: &World,
+    parts: &[(Vec<ConvexPart>, &Obstacle)],
+    start: Point,
+    target: &Motion,
+) -> Result<(), WorldError> {
     for (index, (p, o)) in parts.iter().enumerate() {
         let distance = shapes::distance_to(p, Default::default(), start);
         if distance < ROBOT_RADIUS {
@@ -267,15 +345,39 @@ pub(super) fn validate(world: &World) -> Result<(), WorldError> {
             return Err(WorldError::RobotInsideMover { index, kind: m.shape.kind() });
         }
     }
-    for at in world.target.trace(0.05) {
+    for at in target.trace(0.05) {
         for (index, (p, o)) in parts.iter().enumerate() {
             if shapes::distance_to(p, Default::default(), at) == 0.0 {
                 return Err(WorldError::TargetInsideObstacle { index, kind: o.kind(), at });
             }
         }
     }
-    if !world.expert_path.is_empty() && world.expert_path.len() < 2 {
-        return Err(WorldError::ShortExpertPath(world.expert_path.len()));
+    Ok(())
+}
+
+/// Every robot of a `robots` list: its own checks, then names and starts among each other.
+fn check_fleet(world: &World, parts: &[(Vec<ConvexPart>, &Obstacle)]) -> Result<(), WorldError> {
+    for (index, r) in world.robots.iter().enumerate() {
+        check_robot(world, parts, r.position, &r.target).map_err(|e| WorldError::InRobot {
+            index,
+            name: r.name.clone(),
+            source: Box::new(e),
+        })?;
+        for (other, o) in world.robots[..index].iter().enumerate() {
+            if o.name == r.name {
+                return Err(WorldError::DuplicateRobotName { index, first: other, name: r.name.clone() });
+            }
+            let distance = o.position.distance(r.position);
+            if distance < 2.0 * ROBOT_RADIUS {
+                return Err(WorldError::RobotsOverlap {
+                    index,
+                    name: r.name.clone(),
+                    other,
+                    other_name: o.name.clone(),
+                    distance,
+                });
+            }
+        }
     }
     Ok(())
 }

@@ -16,6 +16,7 @@
 mod clutter;
 mod crossing;
 mod dynamic;
+mod fleet;
 mod maze;
 mod office;
 mod traps;
@@ -27,6 +28,7 @@ use serde::{Deserialize, Serialize};
 pub use clutter::ClutterParams;
 pub use crossing::CrossingParams;
 pub use dynamic::{DynamicParams, Level};
+pub use fleet::{CorridorParams, SwapParams, WarehouseParams};
 pub use maze::MazeParams;
 pub use office::OfficeParams;
 pub use traps::TrapParams;
@@ -51,6 +53,12 @@ pub enum Kind {
     Dynamic(DynamicParams),
     /// Office floor plans: rooms, doors, furniture.
     Office(OfficeParams),
+    /// Robots on a circle swapping to the antipodal points.
+    Swap(SwapParams),
+    /// Two groups of robots passing each other in a corridor.
+    Corridor(CorridorParams),
+    /// Robots with random goals among warehouse shelving.
+    Warehouse(WarehouseParams),
 }
 
 impl Kind {
@@ -63,6 +71,20 @@ impl Kind {
             Kind::Crossing(_) => "crossing",
             Kind::Dynamic(_) => "dynamic",
             Kind::Office(_) => "office",
+            Kind::Swap(_) => "swap",
+            Kind::Corridor(_) => "corridor",
+            Kind::Warehouse(_) => "warehouse",
+        }
+    }
+
+    /// The number of robots of a kind of several (`swap`, `warehouse`: all; `corridor`: each
+    /// group), none for the others.
+    pub fn robots_mut(&mut self) -> Option<&mut u32> {
+        match self {
+            Kind::Swap(p) => Some(&mut p.robots),
+            Kind::Corridor(p) => Some(&mut p.per_side),
+            Kind::Warehouse(p) => Some(&mut p.robots),
+            _ => None,
         }
     }
 
@@ -71,6 +93,9 @@ impl Kind {
     pub fn stem(&self) -> String {
         match self {
             Kind::Dynamic(p) => format!("dynamic_{}", p.level.name()),
+            Kind::Swap(p) => format!("swap{}", p.robots),
+            Kind::Corridor(p) => format!("corridor{}x2", p.per_side),
+            Kind::Warehouse(p) => format!("warehouse{}", p.robots),
             _ => self.name().to_string(),
         }
     }
@@ -84,12 +109,16 @@ impl Kind {
             "crossing" => Kind::Crossing(CrossingParams::default()),
             "dynamic" => Kind::Dynamic(DynamicParams::default()),
             "office" => Kind::Office(OfficeParams::default()),
+            "swap" => Kind::Swap(SwapParams::default()),
+            "corridor" => Kind::Corridor(CorridorParams::default()),
+            "warehouse" => Kind::Warehouse(WarehouseParams::default()),
             _ => return None,
         })
     }
 
     /// The kinds' names, as on the command line.
-    pub const NAMES: [&'static str; 6] = ["clutter", "traps", "maze", "crossing", "dynamic", "office"];
+    pub const NAMES: [&'static str; 9] =
+        ["clutter", "traps", "maze", "crossing", "dynamic", "office", "swap", "corridor", "warehouse"];
 }
 
 /// An inclusive range `(low, high)` a parameter is drawn from (uniformly); `(v, v)` fixes it.
@@ -168,19 +197,31 @@ pub fn generate(kind: &Kind, seed: u64, index: u32) -> Result<World, GenerateErr
             Kind::Crossing(p) => p.draw(&mut rng)?,
             Kind::Dynamic(p) => p.draw(&mut rng)?,
             Kind::Office(p) => p.draw(&mut rng)?,
+            Kind::Swap(p) => p.draw(&mut rng)?,
+            Kind::Corridor(p) => p.draw(&mut rng)?,
+            Kind::Warehouse(p) => p.draw(&mut rng)?,
         };
         world.name = name.clone();
         round_world(&mut world);
         if world.validate().is_err() {
             continue;
         }
-        match planner::shortest_path(&world, &planner) {
-            Ok(plan) => {
-                world.time_limit = time_limit_for(plan.length);
-                return Ok(world);
+        // Every robot's way must exist (the others aside); the time limit follows the longest.
+        let mut longest = 0.0f64;
+        let mut solvable = true;
+        for i in 0..world.robot_count() {
+            match planner::shortest_path(&world.robot_alone(i), &planner) {
+                Ok(plan) => longest = longest.max(plan.length),
+                Err(PlanError::NoPath) | Err(PlanError::Geometry(_)) => solvable = false,
+                Err(PlanError::MovingTarget) => return Ok(world),
             }
-            Err(PlanError::NoPath) | Err(PlanError::Geometry(_)) => continue,
-            Err(PlanError::MovingTarget) => return Ok(world),
+            if !solvable {
+                break;
+            }
+        }
+        if solvable {
+            world.time_limit = time_limit_for(longest);
+            return Ok(world);
         }
     }
     Err(GenerateError::Unsolvable(MAX_DRAWS))
@@ -228,6 +269,11 @@ fn round_world(w: &mut World) {
     round_point(&mut w.robot.position);
     w.robot.heading_deg = round(w.robot.heading_deg);
     round_motion(&mut w.target);
+    for r in &mut w.robots {
+        round_point(&mut r.position);
+        r.heading_deg = round(r.heading_deg);
+        round_motion(&mut r.target);
+    }
     w.obstacles.iter_mut().for_each(round_obstacle);
     for m in &mut w.movers {
         round_obstacle(&mut m.shape);
@@ -256,6 +302,7 @@ pub(crate) fn world(start: Point, heading_deg: f64, target: Point, reach_radius:
         name: String::new(),
         robot: crate::world::RobotStart { position: start, heading_deg },
         target: crate::world::Motion::Fixed(target),
+        robots: Vec::new(),
         obstacles: Vec::new(),
         movers: Vec::new(),
         time_limit: 900.0,
