@@ -5,7 +5,9 @@
 //! - `sonar_sweep/*`: one 9-sonar sweep;
 //!
 //! The logging overhead is measured by `benches/logging.rs`; after criterion's groups this bench
-//! also measures the step's overhead in paired rounds (the reliable ratio on a noisy machine).
+//! also measures the step's overhead in paired rounds (the reliable ratio on a noisy machine),
+//! and what a world of several robots costs per robot against the same world with one
+//! (`fleet/N`: N robots' step / N × one robot's step).
 //!
 //! Worlds: `dense` has 400 small obstacles in a 20 m × 20 m room; `small` is `u_trap.ron`.
 
@@ -143,6 +145,75 @@ fn paired_step_overhead() {
     }
 }
 
+/// A 20 m × 20 m room of 100 posts with `n` robots (up to 16) on a 4 × 4 grid, each bound for
+/// the far side, so all keep driving through the measured steps.
+fn fleet_world(n: usize) -> World {
+    let mut text = String::from("World(name: \"fleet\", robots: [");
+    for k in 0..n {
+        let (i, j) = ((k % 4) as f64, (k / 4) as f64);
+        let (x, y) = (2.0 + 1.5 * i, 4.0 + 4.0 * j);
+        text += &format!("(name: \"r{k}\", position: ({x}, {y}), target: Fixed(({}, {y}))),", x + 12.0);
+    }
+    text += "], obstacles: [Polyline(points: [(0.0, 0.0), (20.0, 0.0), (20.0, 20.0), (0.0, 20.0), (0.0, 0.0)], thickness: 0.2)";
+    for i in 0..10 {
+        for j in 0..10 {
+            text += &format!(
+                ", Circle(center: ({}, {}), radius: 0.1)",
+                1.0 + 2.0 * i as f64,
+                2.0 + 2.0 * j as f64
+            );
+        }
+    }
+    World::from_ron(&(text + "])"), "fleet.ron".as_ref()).unwrap()
+}
+
+/// Per robot, a world of N robots against the same world with its first robot alone, in paired
+/// rounds: each round times 200 steps of the N-robot world (every robot on the paper's
+/// navigator) and 200 of the one-robot world. The ratio is N robots' step over N one-robot
+/// steps: 1 when each robot costs what a robot alone does.
+fn paired_fleet_cost() {
+    const ROUNDS: usize = 11;
+    const STEPS: usize = 200;
+    println!("\npaired rounds (median of {ROUNDS}, {STEPS} steps each): N robots' step / (N × one robot's)");
+    let navigators = |n: usize| {
+        (0..n)
+            .map(|_| Box::new(Navigator::new(Controller::default(), NavigatorConfig::default())) as _)
+            .collect::<Vec<Box<dyn neurofuzzy_nav::robot::Driver + Send>>>()
+    };
+    for n in [2, 4, 8, 16] {
+        let fleet = fleet_world(n);
+        let alone = fleet.robot_alone(0);
+        let warm = |w: &World, drivers: usize| {
+            let mut sim = Simulation::new(w, endless()).unwrap();
+            let mut plugin = neurofuzzy_nav::sim::FleetPlugin(navigators(drivers));
+            for _ in 0..100 {
+                sim.step(&mut [&mut plugin as &mut dyn Plugin]);
+            }
+            (sim, plugin)
+        };
+        let us_per_step = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e6 / STEPS as f64;
+        let run = |(sim, plugin): &mut (Simulation, neurofuzzy_nav::sim::FleetPlugin)| {
+            let t = std::time::Instant::now();
+            for _ in 0..STEPS {
+                sim.step(&mut [plugin as &mut dyn Plugin]);
+            }
+            us_per_step(t)
+        };
+        let p = paired(
+            ROUNDS,
+            || (warm(&fleet, n), warm(&alone, 1)),
+            |(a, _)| run(a),
+            |(_, b)| run(b) * n as f64,
+        );
+        println!(
+            "fleet/{n}: {n} robots {:.1} µs per step, one robot {:.1} µs × {n}, ratio {:.3}×",
+            p.a,
+            p.b / n as f64,
+            p.ratio
+        );
+    }
+}
+
 criterion_group!(benches, bench);
 
 fn main() {
@@ -151,5 +222,6 @@ fn main() {
     // `cargo bench` passes `--bench`; `cargo test --benches` runs each benchmark once, briefly.
     if std::env::args().any(|a| a == "--bench") {
         paired_step_overhead();
+        paired_fleet_cost();
     }
 }

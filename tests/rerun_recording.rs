@@ -156,3 +156,50 @@ fn every_view_of_each_example_draws_the_obstacles() {
     assert!(dynamic_target::record(&fig14).unwrap().0.reached);
     assert_every_map_draws_its_obstacles(&dynamic_target::layout(), &fig14);
 }
+
+#[test]
+fn a_fleet_recording_has_each_robots_entities_and_every_plot_tab_has_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fleet.rrd");
+    let world = support::world("swap8");
+    let layout = rerun_log::layout_for(&world);
+    let mut fleet = neurofuzzy_nav::sim::FleetPlugin(
+        neurofuzzy_nav::controllers::build_fleet(
+            &neurofuzzy_nav::controllers::Choice::paper(),
+            &world,
+            ".".as_ref(),
+        )
+        .unwrap(),
+    );
+    let mut logger = RerunLogger::new(rerun_log::save_with(&path, "test", &layout).unwrap());
+    let mut sim =
+        Simulation::new(&world, SimConfig { time_limit: Some(5.0), ..SimConfig::default() }).unwrap();
+    sim.run(&mut [&mut fleet as &mut dyn Plugin, &mut logger]);
+    logger.finish().unwrap();
+    let periods = 50;
+    let mut rows: BTreeMap<String, usize> = BTreeMap::new();
+    for chunk in chunks(&path) {
+        if let Some(t) = chunk.timelines().get(&"sim_time".into()) {
+            *rows.entry(chunk.entity_path().to_string()).or_default() += t.num_rows();
+        }
+    }
+    for r in &world.robots {
+        for part in ["footprint", "heading", "sonar", "target"] {
+            let entity = format!("/world/map/robots/{}/{part}", r.name);
+            assert_eq!(rows.get(&entity), Some(&periods), "{entity}");
+        }
+        let entity = format!("/plots/{}/wheel_speed/left_cmd", r.name);
+        assert_eq!(rows.get(&entity), Some(&periods), "{entity}");
+    }
+    assert!(!rows.keys().any(|e| e.starts_with("/world/map/robot/")), "no one-robot paths in a fleet");
+    // One World view over every robot; each plot view (a tab per robot) shows that robot's series.
+    let views = layout.views();
+    assert_eq!(views.iter().filter(|v| v.kind == ViewKind::Map).count(), 1);
+    let plots: Vec<_> = views.iter().filter(|v| v.kind == ViewKind::Plot).collect();
+    assert_eq!(plots.len(), 2 * world.robots.len());
+    for v in plots {
+        let origin = format!("/{}/", v.origin);
+        assert!(rows.keys().any(|e| e.starts_with(&origin)), "{}: nothing under {origin}", v.name);
+    }
+    assert_every_map_draws_its_obstacles(&layout, &path);
+}

@@ -9,7 +9,7 @@ use neurofuzzy_nav::bench::suite::{Suite, SuiteError};
 use neurofuzzy_nav::controllers::{self, Choice, ControllerError};
 use neurofuzzy_nav::geometry::Point;
 use neurofuzzy_nav::robot::noise::NoiseModel;
-use neurofuzzy_nav::robot::{Datasheet, Driver, MAX_WHEEL_SPEED, RobotContext, WheelCommand};
+use neurofuzzy_nav::robot::{Driver, MAX_WHEEL_SPEED, RobotContext, WheelCommand};
 use neurofuzzy_nav::ron_file::FileError;
 use neurofuzzy_nav::sim::{Outcome, Plugin, SimConfig, SimError, Simulation};
 use neurofuzzy_nav::telemetry::Telemetry;
@@ -168,6 +168,13 @@ impl Config {
         let mut worlds = Vec::with_capacity(suite.worlds.len());
         for w in suite.worlds {
             let world = w.world.map_err(|message| EnvError::World { id: w.id.clone(), message })?;
+            if world.robot_count() > 1 {
+                let message = format!(
+                    "has {} robots; the environment drives one (run worlds of several robots with `nfnav run` or `nfnav bench`)",
+                    world.robot_count()
+                );
+                return Err(EnvError::World { id: w.id, message });
+            }
             worlds.push((w.id, world));
         }
         let noise = noise.map(NoiseModel::named).transpose()?;
@@ -233,10 +240,7 @@ pub fn next_seed(seed: u64) -> u64 {
 /// Starts `driver` for an episode of `sim` as [`DriverPlugin`](neurofuzzy_nav::sim::DriverPlugin)
 /// does: with the robot's datasheet (the sonars' stated errors, the control period).
 pub fn start(driver: &mut dyn Driver, sim: &Simulation) {
-    driver.on_start(&Datasheet {
-        sonar_noise: sim.sensor_model().sonar.clone(),
-        control_period: sim.control_dt(),
-    });
+    driver.on_start(&sim.datasheet());
 }
 
 /// Runs `driver` for this period on what the simulated robot has: what

@@ -77,12 +77,15 @@ pub struct Datasheet {
     pub sonar_noise: SonarNoise,
     /// The control period, s.
     pub control_period: f64,
+    /// How many other robots share the world: what the deployment tells each robot, as a fleet
+    /// operator would. Where they are the robot learns only from its sonars (no communication).
+    pub other_robots: usize,
 }
 
 impl Default for Datasheet {
-    /// Exact sensors, the paper's 0.1 s control period.
+    /// Exact sensors, the paper's 0.1 s control period, a robot alone.
     fn default() -> Self {
-        Datasheet { sonar_noise: SonarNoise::default(), control_period: 0.1 }
+        Datasheet { sonar_noise: SonarNoise::default(), control_period: 0.1, other_robots: 0 }
     }
 }
 

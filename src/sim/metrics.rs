@@ -517,6 +517,65 @@ mod tests {
     }
 
     #[test]
+    fn a_fleets_outcome_counts_each_robot_and_the_episode() {
+        let robot = |reached: bool, time_s: f64, with: Vec<ContactWith>| Outcome {
+            world: "w".into(),
+            reached,
+            time_s,
+            path_length_m: 2.0,
+            collisions: with.len(),
+            contacts: with
+                .into_iter()
+                .map(|with| Contact {
+                    time_s: 3.0,
+                    with,
+                    robot_position: (0.0, 0.0),
+                    mover: None,
+                    robot: None,
+                })
+                .collect(),
+            min_clearance_m: time_s / 100.0,
+            final_distance_m: if reached { 0.1 } else { 4.0 },
+            dead_cycle: false,
+            longest_no_progress_s: 1.0,
+            window_path_m: 0.0,
+            window_span_m: 0.0,
+            window_turn_rad: 0.0,
+            command_change_mps: 0.002,
+            reversals_per_min: 3.0,
+            fleet: None,
+        };
+        let o = Outcome::of_fleet(
+            "w",
+            90.0,
+            vec![
+                ("a".into(), robot(true, 40.0, vec![])),
+                ("b".into(), robot(true, 60.0, vec![ContactWith::Robot(2), ContactWith::Obstacle(0)])),
+                ("c".into(), robot(false, 90.0, vec![ContactWith::Robot(1)])),
+            ],
+        );
+        let f = o.fleet.as_ref().unwrap();
+        assert_eq!((f.reached, f.reached_without_contact, f.makespan_s), (2, 1, None));
+        assert_eq!(
+            f.robots
+                .iter()
+                .map(|r| (r.contacts_static, r.contacts_mover, r.contacts_robot))
+                .collect::<Vec<_>>(),
+            [(0, 0, 0), (1, 0, 1), (0, 0, 1)]
+        );
+        assert_eq!((o.reached, o.collisions, o.time_s, o.path_length_m), (false, 3, 90.0, 6.0));
+        assert_eq!((o.min_clearance_m, o.final_distance_m), (0.4, 4.0));
+        assert!(f.robots[0].success() && !f.robots[1].success());
+        let all = Outcome::of_fleet(
+            "w",
+            70.0,
+            vec![("a".into(), robot(true, 40.0, vec![])), ("b".into(), robot(true, 65.0, vec![]))],
+        );
+        assert_eq!(all.fleet.as_ref().unwrap().makespan_s, Some(65.0));
+        assert!(all.reached && all.collisions == 0);
+    }
+
+    #[test]
     fn summary_reads_as_one_line() {
         let mut o = Outcome {
             world: "u_trap".into(),

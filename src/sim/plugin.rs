@@ -58,13 +58,21 @@ impl ControlContext<'_> {
 /// drives several.
 pub struct DriverPlugin<D>(pub D);
 
-fn datasheet(sim: &Simulation) -> Datasheet {
-    Datasheet { sonar_noise: sim.sensor_model().sonar.clone(), control_period: sim.control_dt() }
+impl Simulation {
+    /// What every robot's controller is told at the start: its sonars' stated errors, the
+    /// control period and how many other robots share the world.
+    pub fn datasheet(&self) -> Datasheet {
+        Datasheet {
+            sonar_noise: self.sensor_model().sonar.clone(),
+            control_period: self.control_dt(),
+            other_robots: self.robot_count() - 1,
+        }
+    }
 }
 
 impl<D: Driver> Plugin for DriverPlugin<D> {
     fn on_start(&mut self, sim: &Simulation) {
-        self.0.on_start(&datasheet(sim));
+        self.0.on_start(&sim.datasheet());
     }
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
         if ctx.robot == 0 {
@@ -79,7 +87,7 @@ pub struct FleetPlugin(pub Vec<Box<dyn Driver + Send>>);
 
 impl Plugin for FleetPlugin {
     fn on_start(&mut self, sim: &Simulation) {
-        let sheet = datasheet(sim);
+        let sheet = sim.datasheet();
         for d in &mut self.0 {
             d.on_start(&sheet);
         }

@@ -244,6 +244,7 @@ impl Mode for Escaping {
 pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strategy>> {
     let (sonar, dt) = (&spec.sonar_noise, spec.control_period);
     let c = config;
+    let alone = spec.other_robots == 0;
     let list: [Option<Box<dyn Strategy>>; 10] = [
         // sense
         c.dropout.map(|d| {
@@ -266,9 +267,12 @@ pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strate
         c.pursuit.map(|p| Box::new(Pursuit(p)) as _),
         // constrain
         c.guard.map(|g| Box::new(Guard(g)) as _),
-        // take over
-        c.retreat.map(|r| Box::new(Retreat::new(r)) as _),
-        c.graze.map(|g| Box::new(Graze::new(g, sonar.sigma_m, sonar.range_fraction)) as _),
+        // take over; no backing up among other robots: retreat and graze back up where the robot
+        // has driven, which its trail vouches free of static obstacles only, and other robots
+        // drive the same ways (in the swap, corridor and warehouse suites every robot-robot
+        // contact of robust came while both backed up, into each other or into a follower)
+        c.retreat.filter(|_| alone).map(|r| Box::new(Retreat::new(r)) as _),
+        c.graze.filter(|_| alone).map(|g| Box::new(Graze::new(g, sonar.sigma_m, sonar.range_fraction)) as _),
         // (approach's yield comes last: it is the weakest take-over)
         c.approach.map(|_| Box::new(Yield) as _),
     ];
