@@ -36,8 +36,22 @@ fn describe_motion(m: &Motion) -> String {
 pub fn run(args: Args) -> CliResult {
     let w = World::load(&args.world)?;
     println!("{}: world \"{}\" is valid", args.world.display(), w.name);
-    println!("  robot starts at {} heading {}°", w.robot.position, w.robot.heading_deg);
-    println!("  target {}", describe_motion(&w.target));
+    if w.robots.is_empty() {
+        println!("  robot starts at {} heading {}°", w.robot.position, w.robot.heading_deg);
+        println!("  target {}", describe_motion(&w.target));
+    } else {
+        println!("  {}", plural(w.robots.len(), "robot"));
+        for r in &w.robots {
+            let controller = r.controller.as_ref().map_or(String::new(), |c| format!(", controller {c}"));
+            println!(
+                "    {}: starts at {} heading {}°, target {}{controller}",
+                r.name,
+                r.position,
+                r.heading_deg,
+                describe_motion(&r.target)
+            );
+        }
+    }
     let mut kinds: Vec<(&str, usize)> = Vec::new();
     for o in &w.obstacles {
         match kinds.iter_mut().find(|(k, _)| *k == o.kind()) {
