@@ -151,7 +151,7 @@ fn fleet_world(n: usize) -> World {
     let mut text = String::from("World(name: \"fleet\", robots: [");
     for k in 0..n {
         let (i, j) = ((k % 4) as f64, (k / 4) as f64);
-        let (x, y) = (2.0 + 1.5 * i, 4.0 + 4.0 * j);
+        let (x, y) = (2.0 + 1.5 * i, 3.0 + 4.0 * j);
         text += &format!("(name: \"r{k}\", position: ({x}, {y}), target: Fixed(({}, {y}))),", x + 12.0);
     }
     text += "], obstacles: [Polyline(points: [(0.0, 0.0), (20.0, 0.0), (20.0, 20.0), (0.0, 20.0), (0.0, 0.0)], thickness: 0.2)";

@@ -344,9 +344,9 @@ fn the_summary_is_the_count_of_its_lines() {
     let cells: Vec<&str> = line.split_whitespace().collect();
     assert!(cells.contains(&"100.0") && cells.contains(&format!("{mean_ratio:.3}").as_str()), "{table}");
     // Then the failures by category: none failed (the two errors did not run).
-    assert_eq!(row.failures, [0; 6]);
+    assert_eq!(row.failures, [0; 7]);
     let failures = table.lines().skip_while(|l| !l.contains("failed")).nth(1).unwrap();
-    assert!(failures.split_whitespace().rev().take(7).all(|c| c == "0"), "{table}");
+    assert!(failures.split_whitespace().rev().take(8).all(|c| c == "0"), "{table}");
     // The errors are reported with their files on stderr too.
     assert!(err.contains("c_walled.ron: unsolvable") && err.contains("d_broken.ron:1:"), "{err}");
 }

@@ -11,7 +11,7 @@ use crate::sim::{ContactWith, Outcome};
 pub enum Status {
     /// Reached the success disc without touching anything.
     Success,
-    /// Touched an obstacle or a mover.
+    /// Touched an obstacle, a mover or another robot.
     Collision,
     /// Neither, when the time ran out.
     Timeout,
@@ -27,6 +27,8 @@ pub enum Failure {
     Collision,
     /// A mover ran into the robot (or it into a mover).
     HitByMover,
+    /// Two robots of a world of several touched.
+    RobotContact,
     /// Trapped, hardly moving: under 1 m driven in the last stretch.
     Stall,
     /// Trapped, going round: at least two full turns in the last stretch.
@@ -41,10 +43,10 @@ impl Failure {
     /// The failure of an episode that ended with `o` (none if it succeeded).
     pub fn of(o: &Outcome) -> Option<Failure> {
         if let Some(first) = o.contacts.first() {
-            return Some(if matches!(first.with, ContactWith::Mover(_)) {
-                Failure::HitByMover
-            } else {
-                Failure::Collision
+            return Some(match first.with {
+                ContactWith::Mover(_) => Failure::HitByMover,
+                ContactWith::Robot(_) => Failure::RobotContact,
+                ContactWith::Obstacle(_) => Failure::Collision,
             });
         }
         if o.reached {
@@ -62,11 +64,12 @@ impl Failure {
     }
 
     /// Every kind, in the order of the tables.
-    pub const ALL: [Failure; 6] = [
+    pub const ALL: [Failure; 7] = [
         Failure::Stall,
         Failure::Circling,
         Failure::Oscillation,
         Failure::HitByMover,
+        Failure::RobotContact,
         Failure::Collision,
         Failure::TimeoutProgressing,
     ];
@@ -76,6 +79,7 @@ impl Failure {
         match self {
             Failure::Collision => "collision",
             Failure::HitByMover => "hit by a mover",
+            Failure::RobotContact => "robot contact",
             Failure::Stall => "stall",
             Failure::Circling => "circling",
             Failure::Oscillation => "oscillation",
@@ -203,5 +207,28 @@ impl Record {
     /// Whether the episode ended trapped (see [`Outcome::dead_cycle`]).
     pub fn dead_cycle(&self) -> bool {
         self.outcome.as_ref().is_some_and(|o| o.dead_cycle)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Contact;
+
+    #[test]
+    fn the_first_contact_names_the_failure() {
+        let touch =
+            |with| Contact { time_s: 1.0, with, robot_position: (0.0, 0.0), mover: None, robot: None };
+        let mut o = Outcome::of_fleet("w", 10.0, Vec::new());
+        o.fleet = None;
+        for (with, failure) in [
+            (ContactWith::Obstacle(0), Failure::Collision),
+            (ContactWith::Mover(1), Failure::HitByMover),
+            (ContactWith::Robot(2), Failure::RobotContact),
+        ] {
+            o.contacts = vec![touch(with), touch(ContactWith::Obstacle(3))];
+            assert_eq!(Failure::of(&o), Some(failure));
+        }
+        assert_eq!(Failure::RobotContact.name(), "robot contact");
     }
 }

@@ -38,7 +38,7 @@ pub struct SummaryRow {
     /// Whether any world ran with more than one seed (intervals are then shown).
     pub replicated: bool,
     /// Failed episodes by category, in [`Failure::ALL`]'s order.
-    pub failures: [usize; 6],
+    pub failures: [usize; 7],
     /// Smoothness: the mean over the episodes that ran of the wheel commands' mean absolute
     /// change per control period, m/s.
     pub mean_command_change_mps: Option<f64>,
