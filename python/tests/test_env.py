@@ -204,6 +204,11 @@ def test_unknown_world_file_raises():
         nfnav.VectorNavEnv(2, suite="no_such_dir")
 
 
+def test_a_world_of_several_robots_is_refused_naming_it():
+    with pytest.raises(ValueError, match="swap8.*has 8 robots; the environment drives one"):
+        nfnav.NavEnv(world=ROOT / "worlds" / "swap8.ron")
+
+
 def test_world_with_a_syntax_error_names_line_and_column(tmp_path):
     text = U_TRAP.read_text().splitlines()
     # Line 3 loses a comma-separated field's colon.
