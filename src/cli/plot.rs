@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use neurofuzzy_nav::geometry::Point;
-use neurofuzzy_nav::sim::Recorder;
+use neurofuzzy_nav::sim::{ControlContext, Plugin, Recorder};
 use neurofuzzy_nav::world::World;
 use plotters::prelude::*;
 
@@ -24,16 +24,40 @@ pub struct Args {
     output: PathBuf,
 }
 
+/// In a world of several robots, every robot's path and target each period (the recorder keeps
+/// the first robot's sensors and commands).
+#[derive(Default)]
+struct FleetPaths {
+    paths: Vec<Vec<Point>>,
+    targets: Vec<Point>,
+}
+
+impl Plugin for FleetPaths {
+    fn on_control(&mut self, ctx: &mut ControlContext<'_>) {
+        let (sim, i) = (ctx.sim, ctx.robot);
+        self.paths.resize_with(sim.robot_count(), Vec::new);
+        self.targets.resize(sim.robot_count(), Point::default());
+        self.paths[i].push(sim.robot_of(i).position);
+        self.targets[i] = sim.target_of(i);
+    }
+    fn on_finish(&mut self, sim: &neurofuzzy_nav::sim::Simulation, _: &neurofuzzy_nav::sim::Outcome) {
+        for (i, path) in self.paths.iter_mut().enumerate() {
+            path.push(sim.robot_of(i).position);
+        }
+    }
+}
+
 pub fn run(args: Args) -> CliResult {
     let mut recorder = Recorder::new();
-    let Episode { world, outcome, .. } = args.episode.run(&mut [&mut recorder])?;
+    let mut fleet = FleetPaths::default();
+    let Episode { world, outcome, .. } = args.episode.run(&mut [&mut recorder, &mut fleet])?;
     let size = if args.speeds { (800, 1100) } else { (800, 800) };
     let root = SVGBackend::new(&args.output, size).into_drawing_area();
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
         let (map, speeds) =
             if args.speeds { root.split_vertically(800) } else { (root.clone(), root.clone()) };
-        draw_map(&map, &world, &recorder, &outcome)?;
+        draw_map(&map, &world, &recorder, &fleet, &outcome)?;
         if args.speeds {
             draw_speeds(&speeds, &recorder)?;
         }
@@ -45,10 +69,11 @@ pub fn run(args: Args) -> CliResult {
     Ok(())
 }
 
-fn bounds(world: &World, rec: &Recorder) -> (f64, f64, f64, f64) {
+fn bounds(world: &World, rec: &Recorder, fleet: &FleetPaths) -> (f64, f64, f64, f64) {
     let mut pts: Vec<Point> =
         world.obstacles.iter().flat_map(|o| o.outline(Point::default()).points).collect();
     pts.extend(rec.path());
+    pts.extend(fleet.paths.iter().flatten().copied().chain(fleet.targets.iter().copied()));
     pts.extend(rec.snapshots.iter().map(|s| s.target));
     let (mut x0, mut y0, mut x1, mut y1) =
         (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
@@ -67,9 +92,10 @@ fn draw_map(
     area: &Area<'_>,
     world: &World,
     rec: &Recorder,
+    fleet: &FleetPaths,
     outcome: &neurofuzzy_nav::sim::Outcome,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let (x0, y0, x1, y1) = bounds(world, rec);
+    let (x0, y0, x1, y1) = bounds(world, rec, fleet);
     let caption = format!(
         "{}: {} in {:.0} s, {:.1} m, {} contacts",
         world.name,
@@ -128,6 +154,25 @@ fn draw_map(
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     let s = world.robot.position;
     chart.draw_series(std::iter::once(Circle::new((s.x, s.y), 5, BLUE.filled())))?;
+    // The other robots of a fleet: each its path from its start to its target, in a colour of
+    // its own.
+    if fleet.paths.len() > 1 {
+        let others = fleet.paths.iter().zip(&fleet.targets).skip(1);
+        for (k, (path, target)) in others.enumerate() {
+            let color = Palette99::pick(k + 1).to_rgba();
+            let pts: Vec<(f64, f64)> = path.iter().map(|p| (p.x, p.y)).collect();
+            let first = pts.first().copied().unwrap_or((target.x, target.y));
+            let line = chart.draw_series(std::iter::once(PathElement::new(pts, color.stroke_width(2))))?;
+            if k == 0 {
+                line.label("other robots")
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            }
+            chart.draw_series([
+                Circle::new(first, 4, color.filled()),
+                Circle::new((target.x, target.y), 5, color),
+            ])?;
+        }
+    }
     if let Some(last) = rec.snapshots.last() {
         chart.draw_series(std::iter::once(Circle::new((last.target.x, last.target.y), 6, RED.filled())))?;
     }
