@@ -19,7 +19,8 @@ use crate::sim::{ControlContext, Outcome, Plugin, Simulation};
 
 /// The logging plugin. Attach it after the controller so it sees this period's command and
 /// telemetry. Logging errors are kept (the first one) rather than stopping the simulation. In a
-/// world of several robots each robot has its own entities (see [`RobotPaths::fleet`]).
+/// world of several robots each robot has its own entities (`world/map/robots/NAME`,
+/// `plots/NAME`; see [`blueprint::fleet`](super::blueprint::fleet)).
 pub struct RerunLogger {
     rec: RecordingStream,
     /// Prefix of every entity path ("" for one robot; e.g. "no_memory/" to put two runs in one
