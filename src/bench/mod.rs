@@ -31,7 +31,7 @@ pub use resume::{ResumeError, recorded};
 pub use summary::{MergeError, Summary, SummaryRow, check_complete, wilson_interval};
 
 use crate::bench::suite::{Suite, SuiteWorld};
-use crate::planner::{self, Plan, PlanError, PlannerConfig};
+use crate::planner::{self, PlanError, PlannerConfig};
 use crate::robot::MAX_WHEEL_SPEED;
 use crate::sim::{Plugin, SimConfig, Simulation};
 
@@ -98,14 +98,14 @@ pub struct Episode<'a> {
     pub replicate: u32,
     /// The episode's seed, derived from the base seed and its identity.
     pub seed: u64,
-    /// Where the world's optimal path is kept once computed (shared by its replicates).
-    optimal: &'a OnceLock<Result<Plan, PlanError>>,
+    /// Where the world's optimal path length is kept once computed (shared by its replicates).
+    optimal: &'a OnceLock<Result<f64, PlanError>>,
 }
 
-/// The world-level state the episodes of a benchmark share: each world's optimal path,
+/// The world-level state the episodes of a benchmark share: each world's optimal path length,
 /// computed once by whichever episode needs it first.
 pub struct Plans {
-    plans: Vec<Vec<OnceLock<Result<Plan, PlanError>>>>,
+    plans: Vec<Vec<OnceLock<Result<f64, PlanError>>>>,
 }
 
 impl Plans {
@@ -176,9 +176,13 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
     let mut record = Record::new(ep, config);
     let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| -> Result<_, String> {
         let world = ep.world.world.as_ref().map_err(|e| e.clone())?;
-        let optimal = ep.optimal.get_or_init(|| fleet_or_single_path(world, &config.planner));
+        // A world of several robots: the sum of each robot's own, so that the episode's path
+        // ratio compares the robots' summed paths with it.
+        let optimal = ep
+            .optimal
+            .get_or_init(|| planner::robots_shortest_lengths(world, &config.planner).map(|l| l.iter().sum()));
         match optimal {
-            Ok(plan) => record.optimal_length_m = Some(plan.length),
+            Ok(length) => record.optimal_length_m = Some(*length),
             Err(PlanError::MovingTarget) => {
                 record.optimal_note = Some("no optimal path: the target moves".into())
             }
@@ -212,27 +216,6 @@ pub fn run_episode(ep: &Episode<'_>, config: &BenchConfig, plugins: &PluginFacto
     }
     record.wall_time_s = started.elapsed().as_secs_f64();
     record
-}
-
-/// The optimal path of a one-robot world; of a world of several, the sum of each robot's own
-/// (planned with the others left out), so that the episode's path ratio compares the robots'
-/// summed paths with it.
-fn fleet_or_single_path(world: &crate::world::World, config: &PlannerConfig) -> Result<Plan, PlanError> {
-    if world.robot_count() == 1 {
-        return planner::shortest_path(world, config);
-    }
-    let mut total: Option<Plan> = None;
-    for i in 0..world.robot_count() {
-        let plan = planner::shortest_path(&world.robot_alone(i), config)?;
-        match &mut total {
-            None => total = Some(plan),
-            Some(t) => {
-                t.length += plan.length;
-                t.points.extend(plan.points);
-            }
-        }
-    }
-    total.ok_or(PlanError::NoPath)
 }
 
 /// BARN's score of an episode: success · OT / clip(AT, 2·OT, 8·OT), OT the optimal time at our

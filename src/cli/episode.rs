@@ -8,7 +8,7 @@ use neurofuzzy_nav::robot::Driver;
 use neurofuzzy_nav::robot::noise::NoiseModel;
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{
-    DEFAULT_WHEEL_AXES_TOLERANCE, DriverPlugin, FleetPlugin, Outcome, Plugin, SimConfig, Simulation,
+    DEFAULT_WHEEL_AXES_TOLERANCE, FleetPlugin, Outcome, Plugin, SimConfig, Simulation,
 };
 use neurofuzzy_nav::world::World;
 
@@ -187,17 +187,14 @@ pub fn folder_of(path: &std::path::Path) -> &std::path::Path {
     path.parent().unwrap_or(std::path::Path::new("."))
 }
 
-/// The plugin that drives every robot of `world` (its controller, or each robot's own).
+/// The plugin that drives every robot of `world` (its controller, or each robot's own): a
+/// [`FleetPlugin`], which for one robot is what a `DriverPlugin` of its controller is.
 pub fn drivers_plugin(
     choice: &Choice,
     world: &World,
     world_dir: &std::path::Path,
 ) -> Result<Box<dyn Plugin + Send>, controllers::ControllerError> {
-    let mut drivers = controllers::build_fleet(choice, world, world_dir)?;
-    Ok(match drivers.len() {
-        1 => Box::new(DriverPlugin(drivers.remove(0))),
-        _ => Box::new(FleetPlugin(drivers)),
-    })
+    Ok(Box::new(FleetPlugin(controllers::build_fleet(choice, world, world_dir)?)))
 }
 
 impl EpisodeArgs {
@@ -209,23 +206,15 @@ impl EpisodeArgs {
     /// Runs the episode, with `extra` plugins (recorders, loggers) after the navigators.
     pub fn run(&self, extra: &mut [&mut dyn Plugin]) -> Result<Episode, Box<dyn std::error::Error>> {
         let world = self.load_world()?;
-        let mut drivers = controllers::build_fleet(&self.nav.choice()?, &world, folder_of(&self.world))?;
+        let mut fleet =
+            FleetPlugin(controllers::build_fleet(&self.nav.choice()?, &world, folder_of(&self.world))?);
         let config = SimConfig { seed: self.seed, ..self.nav.sim_config()? };
         let mut sim = Simulation::new(&world, config)?;
-        let outcome = if drivers.len() == 1 {
-            let mut drive = DriverPlugin(drivers[0].as_mut());
-            let mut plugins: Vec<&mut dyn Plugin> = vec![&mut drive];
-            plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
-            sim.run(&mut plugins)
-        } else {
-            let mut fleet = FleetPlugin(std::mem::take(&mut drivers));
-            let mut plugins: Vec<&mut dyn Plugin> = vec![&mut fleet];
-            plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
-            let outcome = sim.run(&mut plugins);
-            drop(plugins);
-            drivers = fleet.0;
-            outcome
-        };
+        let mut plugins: Vec<&mut dyn Plugin> = vec![&mut fleet];
+        plugins.extend(extra.iter_mut().map(|p| &mut **p as &mut dyn Plugin));
+        let outcome = sim.run(&mut plugins);
+        drop(plugins);
+        let drivers = fleet.0;
         Ok(Episode { world, drivers, outcome })
     }
 }

@@ -62,6 +62,16 @@ pub enum PlanError {
     Geometry(#[from] shapes::GeometryError),
 }
 
+/// Each robot's shortest path length, m, in the world's order: the robot of a one-robot world,
+/// or each of a `robots` list planned alone (the others left out). The first robot without a
+/// path (or with a moving target) ends the search with its error.
+pub fn robots_shortest_lengths(world: &World, config: &PlannerConfig) -> Result<Vec<f64>, PlanError> {
+    if world.robot_count() == 1 {
+        return shortest_path(world, config).map(|p| vec![p.length]);
+    }
+    (0..world.robot_count()).map(|i| shortest_path(&world.robot_alone(i), config).map(|p| p.length)).collect()
+}
+
 /// The shortest path of the robot's disc from `world`'s start into its success disc.
 pub fn shortest_path(world: &World, config: &PlannerConfig) -> Result<Plan, PlanError> {
     let Motion::Fixed(target) = world.target else { return Err(PlanError::MovingTarget) };

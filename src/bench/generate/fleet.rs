@@ -261,21 +261,14 @@ impl WarehouseParams {
             }
             y += self.shelf_depth + aisles_y[row + 1];
         }
-        // Starts and goals: random points in the aisles, clear of the shelves and of each other.
+        // Starts and goals: random points in the aisles, 0.3 m clear of the shelves and apart.
         let clear_of_shelves = |p: Point| {
-            let mut y = aisles_y[0];
-            for row in 0..self.shelf_rows as usize {
-                let in_row = p.y > y - 0.3 && p.y < y + self.shelf_depth + 0.3;
-                let mut x = aisles_x[0];
-                for (block, len) in lengths.iter().enumerate() {
-                    if in_row && p.x > x - 0.3 && p.x < x + len + 0.3 {
-                        return false;
-                    }
-                    x += len + aisles_x[block + 1];
+            shelves.iter().all(|o| match o {
+                Obstacle::Rect { center, size: (w, h), .. } => {
+                    (p.x - center.x).abs() >= w / 2.0 + 0.3 || (p.y - center.y).abs() >= h / 2.0 + 0.3
                 }
-                y += self.shelf_depth + aisles_y[row + 1];
-            }
-            true
+                _ => true,
+            })
         };
         let mut points: Vec<Point> = Vec::new();
         let pick = |rng: &mut ChaCha8Rng, taken: &[Point]| -> Option<Point> {

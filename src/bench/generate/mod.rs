@@ -207,21 +207,13 @@ pub fn generate(kind: &Kind, seed: u64, index: u32) -> Result<World, GenerateErr
             continue;
         }
         // Every robot's way must exist (the others aside); the time limit follows the longest.
-        let mut longest = 0.0f64;
-        let mut solvable = true;
-        for i in 0..world.robot_count() {
-            match planner::shortest_path(&world.robot_alone(i), &planner) {
-                Ok(plan) => longest = longest.max(plan.length),
-                Err(PlanError::NoPath) | Err(PlanError::Geometry(_)) => solvable = false,
-                Err(PlanError::MovingTarget) => return Ok(world),
+        match planner::robots_shortest_lengths(&world, &planner) {
+            Ok(lengths) => {
+                world.time_limit = time_limit_for(lengths.into_iter().fold(0.0, f64::max));
+                return Ok(world);
             }
-            if !solvable {
-                break;
-            }
-        }
-        if solvable {
-            world.time_limit = time_limit_for(longest);
-            return Ok(world);
+            Err(PlanError::NoPath) | Err(PlanError::Geometry(_)) => continue,
+            Err(PlanError::MovingTarget) => return Ok(world),
         }
     }
     Err(GenerateError::Unsolvable(MAX_DRAWS))
