@@ -69,7 +69,14 @@ pub struct EchoMap {
     /// Whether each cell is in `touched`.
     listed: Vec<bool>,
     now: f64,
+    /// Share of `miss` a free reading takes from a cell holding at least `SETTLED` evidence; 1
+    /// unless the sonars may not hear walls (see [`EchoMap::walls_may_go_unheard`]).
+    settled_miss_share: f32,
 }
+
+/// Evidence of a few echoes (each adds `hit`, 1 by default): a cell heard this often is taken
+/// for a wall.
+pub const SETTLED: f32 = 2.0;
 
 impl EchoMap {
     /// An empty map around the odometry frame's origin.
@@ -85,7 +92,25 @@ impl EchoMap {
             touched: Vec::new(),
             listed: vec![false; n * n],
             now: 0.0,
+            settled_miss_share: 1.0,
         }
+    }
+
+    /// Tells the map that its sonars do not hear flat surfaces met at a glancing angle (their
+    /// datasheet's specular misses): a cone then reads past a wall it crosses, and its free
+    /// evidence erased the walls of maze corridors the robot drove along (with the typical
+    /// noise profile, 84 % of a quarter of the maze suite against 100 % without specular
+    /// misses). Cells holding at least [`SETTLED`] evidence then lose only `share` of the free
+    /// evidence a reading gives. (Tried: only cells settled for 5 s, to let a passing mover's
+    /// echoes go as fast as before; on the whole suites with the typical profile the mazes and
+    /// the paper's worlds lost more than the mover fields gained.)
+    pub fn walls_may_go_unheard(&mut self, share: f32) {
+        self.settled_miss_share = share.clamp(0.0, 1.0);
+    }
+
+    /// The share of a free reading's evidence cell `k` loses.
+    fn miss_share(&self, k: usize) -> f32 {
+        if self.current(k) >= SETTLED { self.settled_miss_share } else { 1.0 }
     }
 
     /// The settings.
@@ -139,6 +164,11 @@ impl EchoMap {
     /// Whether an obstacle of the map lies within `r` m of `p`.
     pub fn near_obstacle(&self, p: Point, r: f64) -> bool {
         self.obstacles_near(p, r).next().is_some()
+    }
+
+    /// The evidence for an obstacle at `p` (0 outside the map or once forgotten).
+    pub fn evidence_at(&self, p: Point) -> f32 {
+        self.index(p).map_or(0.0, |k| self.current(k))
     }
 
     /// The centres of the obstacle cells within `r` m of `p`.
@@ -249,7 +279,7 @@ impl EchoMap {
                     {
                         match e {
                             Evidence::Echo => self.add(k, self.config.hit),
-                            Evidence::Free => self.add(k, -self.config.miss),
+                            Evidence::Free => self.add(k, -self.config.miss * self.miss_share(k)),
                         }
                     }
                     x += c;
@@ -462,5 +492,32 @@ mod tests {
         // The planner's obstacles are the guard's: every occupied cell near the robot, listed.
         let near = |m: &EchoMap| m.obstacles_near(Point::default(), 2.0).count();
         assert_eq!(m.obstacles().filter(|q| q.norm() <= 2.0).count(), near(&m));
+    }
+
+    #[test]
+    fn a_settled_wall_outlasts_readings_past_it_when_walls_may_go_unheard() {
+        // A wall 0.5 m ahead heard four times (evidence at the clamp, 4), then read past (1.5 m)
+        // until the map no longer holds it; the cell on the cone's axis at the wall.
+        let wall = sonar::mount(4) + Point::from_angle(sonar::axis(4)) * 0.5;
+        let readings_past = |share: Option<f32>| {
+            let mut m = EchoMap::new(EchoMapConfig::default());
+            if let Some(s) = share {
+                m.walls_may_go_unheard(s);
+            }
+            let periods = 4;
+            for k in 0..periods {
+                m.update(OdomPose::default(), &sweep(0.5), 0.1 * k as f64);
+            }
+            assert!(m.evidence_at(wall) >= SETTLED);
+            (1..100).find(|&k| {
+                m.update(OdomPose::default(), &sweep(1.5), 0.1 * (periods + k) as f64);
+                !m.occupied(wall)
+            })
+        };
+        // Exact sensors: every reading past takes `miss` (0.5) from 4: gone after 7.
+        assert_eq!(readings_past(None), Some(7));
+        assert_eq!(readings_past(Some(1.0)), Some(7));
+        // A quarter of it down to the settled level (2), then the whole: 16 + 4.
+        assert_eq!(readings_past(Some(0.25)), Some(20));
     }
 }

@@ -96,6 +96,9 @@ pub struct Approach {
     until: f64,
     /// Whether the last update saw an approach (not only held the yield).
     seen: bool,
+    /// The robot's fastest speed over the readings the last update's rates rest on, m/s (the
+    /// current speed for the difference of two readings).
+    rated_speed: f64,
     /// Periods in which the robot yielded.
     pub yields: u64,
 }
@@ -120,14 +123,14 @@ impl Approach {
 
     /// Per sonar, the closing rate fitted over the window (m/s, positive when the reading
     /// grows) and the mean speed over it, once the window is full and every period in it was
-    /// comparable.
+    /// comparable, and the fastest speed over it.
     fn fitted_rates(
         &mut self,
         sonar: &[f64; COUNT],
         speed: f64,
         comparable: bool,
         dt: f64,
-    ) -> Option<([f64; COUNT], f64)> {
+    ) -> Option<([f64; COUNT], f64, f64)> {
         self.history.push_back((*sonar, speed, comparable));
         if self.history.len() > self.window {
             self.history.pop_front();
@@ -160,7 +163,8 @@ impl Approach {
             *rate = sxy / sxx / dt;
         }
         let mean_speed = self.history.iter().map(|h| h.1).sum::<f64>() / n;
-        Some((rates, mean_speed))
+        let fastest = self.history.iter().map(|h| h.1.abs()).fold(0.0, f64::max);
+        Some((rates, mean_speed, fastest))
     }
 
     /// Takes the period's readings and the robot's speed and turn rate; returns whether the
@@ -170,10 +174,17 @@ impl Approach {
         // Each sonar's rate of change, m/s, where there is one, and the robot's speed over it.
         let (rates, speed): ([Option<f64>; COUNT], f64) = if self.window > 2 {
             match self.fitted_rates(sonar, speed, comparable, dt) {
-                Some((rates, mean_speed)) => (rates.map(|r| r.is_finite().then_some(r)), mean_speed),
-                None => ([None; COUNT], speed),
+                Some((rates, mean_speed, fastest)) => {
+                    self.rated_speed = fastest;
+                    (rates.map(|r| r.is_finite().then_some(r)), mean_speed)
+                }
+                None => {
+                    self.rated_speed = speed.abs();
+                    ([None; COUNT], speed)
+                }
             }
         } else {
+            self.rated_speed = speed.abs();
             let previous = self.previous.replace(*sonar);
             let rates = std::array::from_fn(|i| {
                 let (d, p) = (sonar[i], previous.map_or(MAX_RANGE, |p| p[i]));
@@ -204,6 +215,13 @@ impl Approach {
     pub fn seen(&self) -> bool {
         self.seen
     }
+
+    /// The robot's fastest speed over the readings the last update's rates were taken from,
+    /// m/s: whether they say what moves round a robot that stood, or were partly taken while it
+    /// drove (when a cone's edge sweeping along an obstacle can read as a closing).
+    pub fn rated_speed(&self) -> f64 {
+        self.rated_speed
+    }
 }
 
 impl Strategy for Approach {
@@ -213,15 +231,22 @@ impl Strategy for Approach {
     fn perceive(&mut self, p: &mut Period<'_>) {
         p.approaching = self.update(&p.sensors.sonar, p.speed(), p.turn_rate(), p.dt, p.now);
         p.mover_seen = self.seen();
+        p.mover_seen_at = self.rated_speed();
     }
     fn report(&self, out: &mut Vec<(&'static str, String)>) {
         out.push(("periods yielded", self.yields.to_string()));
     }
 }
 
-/// Yielding to what [`Approach`] sees closing in: stop, but keep turning as the command asks.
-/// The weakest take-over, last in the list.
-pub struct Yield;
+/// Yielding to what [`Approach`] sees closing in: stop, but keep turning as the command asks;
+/// `still`: stop turning too. With noisy sonars the closing rate is fitted over a second of
+/// readings that must all be taken while the robot turns slowly, so a robot that kept turning
+/// while it yielded was blind to the mover it yielded to (most of the crossing suite's hits with
+/// the typical noise profile came so). The weakest take-over, last in the list.
+pub struct Yield {
+    /// Stop turning too.
+    pub still: bool,
+}
 
 impl Strategy for Yield {
     fn name(&self) -> &'static str {
@@ -232,6 +257,9 @@ impl Strategy for Yield {
             return None;
         }
         p.giving_way = GivingWay::Yield;
+        if self.still {
+            return Some(WheelCommand { left: 0.0, right: 0.0 });
+        }
         let mean = 0.5 * (command.left + command.right);
         Some(WheelCommand { left: command.left - mean, right: command.right - mean })
     }
@@ -349,5 +377,24 @@ mod tests {
         let mut a = Approach::new(ApproachConfig::default());
         a.update(&[1.0; COUNT], 0.0, 1.0, 0.1, 0.0);
         assert!(!a.update(&[0.9; COUNT], 0.0, 1.0, 0.1, 0.1));
+    }
+
+    #[test]
+    fn the_rated_speed_is_the_fastest_over_the_readings_a_rate_rests_on() {
+        let c = ApproachConfig::default();
+        // Exact sensors (the difference of two readings): the speed now.
+        let mut a = Approach::new(c);
+        a.update(&[1.0; COUNT], 0.1, 0.0, 0.1, 0.0);
+        a.update(&[1.0; COUNT], 0.0, 0.0, 0.1, 0.1);
+        assert_eq!(a.rated_speed(), 0.0);
+        // A window of 5: driving at 0.1 m/s, then stopped; the window forgets the driving only
+        // when its last driven reading has left it.
+        let mut a = Approach::with_window(c, 5);
+        for k in 0..10 {
+            let speed = if k < 4 { 0.1 } else { 0.0 };
+            a.update(&[1.0; COUNT], speed, 0.0, 0.1, 0.1 * k as f64);
+            let want = if k < 8 { 0.1 } else { 0.0 };
+            assert_eq!(a.rated_speed(), want, "period {k}");
+        }
     }
 }

@@ -37,11 +37,25 @@ pub struct GuardConfig {
     pub max_reverse: f64,
     /// Within this of the disc, the current sweep decides, m.
     pub near: f64,
+    /// Where the sonars may miss echoes (a flat wall met at a glancing angle is not heard, and
+    /// the cone reads past it), map cells within this of the disc's front whose evidence is at
+    /// least `settled` stay obstacles although the current sweep shows them free, m.
+    pub settled_within: f64,
+    /// See `settled_within`: evidence of a few echoes (each adds 1).
+    pub settled: f32,
 }
 
 impl Default for GuardConfig {
     fn default() -> Self {
-        GuardConfig { margin: 0.03, stop: 0.05, slow: 0.4, max_reverse: 0.0, near: 0.1 }
+        GuardConfig {
+            margin: 0.03,
+            stop: 0.05,
+            slow: 0.4,
+            max_reverse: 0.0,
+            near: 0.1,
+            settled_within: 0.2,
+            settled: 2.0,
+        }
     }
 }
 
@@ -83,16 +97,27 @@ fn shown_free(sonar: &[f64; COUNT], p: Point) -> bool {
 }
 
 /// How far ahead of the robot's disc the strip is clear of the map's obstacles that the current
-/// sweep does not show free, m (up to [`LOOK_AHEAD`]).
-pub fn map_clearance(map: &EchoMap, pose: OdomPose, sonar: &[f64; COUNT], margin: f64) -> f64 {
+/// sweep does not show free, m (up to [`LOOK_AHEAD`]); `settled`: (within, evidence): cells that
+/// near the disc with at least that evidence count whatever the sweep shows.
+pub fn map_clearance(
+    map: &EchoMap,
+    pose: OdomPose,
+    sonar: &[f64; COUNT],
+    margin: f64,
+    settled: Option<(f64, f32)>,
+) -> f64 {
     let width = ROBOT_RADIUS + margin;
     let mut clear = LOOK_AHEAD;
     for q in map.obstacles_near(pose.position, LOOK_AHEAD + width + ROBOT_RADIUS) {
         // The cell's centre in the robot frame.
         let p = pose.to_local(q);
-        if p.x > 0.0 && p.y.abs() < width && !shown_free(sonar, p) {
+        if p.x > 0.0 && p.y.abs() < width {
             let edge = (ROBOT_RADIUS * ROBOT_RADIUS - p.y.abs().min(ROBOT_RADIUS).powi(2)).sqrt();
-            clear = clear.min((p.x - edge).max(0.0));
+            let ahead = (p.x - edge).max(0.0);
+            let kept = settled.is_some_and(|(within, level)| ahead <= within && map.evidence_at(q) >= level);
+            if kept || !shown_free(sonar, p) {
+                clear = clear.min(ahead);
+            }
         }
     }
     clear
@@ -108,11 +133,13 @@ pub struct Clearance {
 }
 
 impl Clearance {
-    /// Both clearances for this period, with the guard's margin and near range.
-    pub fn of(sonar: &[f64; COUNT], map: &EchoMap, pose: OdomPose, c: &GuardConfig) -> Self {
+    /// Both clearances for this period, with the guard's margin and near range; `may_miss`:
+    /// whether the sonars may miss echoes (then the map's settled cells near the disc count).
+    pub fn of(sonar: &[f64; COUNT], map: &EchoMap, pose: OdomPose, c: &GuardConfig, may_miss: bool) -> Self {
+        let settled = may_miss.then_some((c.settled_within, c.settled));
         Clearance {
             sweep: corridor_clearance(sonar, c.margin, c.near),
-            map: map_clearance(map, pose, sonar, c.margin),
+            map: map_clearance(map, pose, sonar, c.margin, settled),
         }
     }
 
@@ -131,7 +158,7 @@ pub fn guard(
     pose: OdomPose,
     c: &GuardConfig,
 ) -> WheelCommand {
-    cap(command, Clearance::of(sonar, map, pose, c).ahead(c.near), c)
+    cap(command, Clearance::of(sonar, map, pose, c, false).ahead(c.near), c)
 }
 
 /// The command with its forward speed capped for a strip clear for `clear` m: full speed from
@@ -186,7 +213,7 @@ mod tests {
         assert_eq!(guard(full, &free, &map, pose, &c), full);
         // The echo ahead, on the map: the same 0.275 m, to within half a cell's diagonal.
         map.update(pose, &ahead, 0.0);
-        let on_map = map_clearance(&map, pose, &ahead, 0.03);
+        let on_map = map_clearance(&map, pose, &ahead, 0.03, None);
         let half_diagonal = map.config().cell * std::f64::consts::FRAC_1_SQRT_2;
         assert!((on_map - 0.275).abs() <= half_diagonal, "{on_map}");
         let capped = guard(full, &ahead, &map, pose, &c);
@@ -198,5 +225,38 @@ mod tests {
         );
         let back = guard(WheelCommand { left: -0.15, right: -0.1 }, &free, &map, pose, &c);
         assert!((back.left + back.right).abs() < 1e-12, "no backing up: {back:?}");
+    }
+
+    #[test]
+    fn a_settled_wall_near_the_disc_outlasts_a_sweep_that_reads_past_it_if_echoes_may_miss() {
+        let c = GuardConfig::default();
+        let pose = OdomPose::default();
+        let mut map = EchoMap::new(crate::nav::echo_map::EchoMapConfig::default());
+        // A wall 0.15 m ahead of the front sonar, heard in three sweeps: evidence 3 on its arc.
+        let mut wall = [MAX_RANGE; COUNT];
+        wall[4] = 0.15;
+        for k in 0..3 {
+            map.update(pose, &wall, 0.1 * k as f64);
+        }
+        let settled = Clearance::of(&wall, &map, pose, &c, true);
+        assert!(settled.map < 0.15, "{settled:?}");
+        // The next sweep does not hear it (met at a glancing angle) and reads a wall beyond.
+        let mut past = wall;
+        past[4] = 1.5;
+        let exact = Clearance::of(&past, &map, pose, &c, false);
+        assert_eq!(exact.map, LOOK_AHEAD, "exact sensors: the sweep shows the way free");
+        let noisy = Clearance::of(&past, &map, pose, &c, true);
+        assert!((noisy.map - settled.map).abs() < 1e-12, "{noisy:?} against {settled:?}");
+        // Heard once only, it is not settled: the sweep decides.
+        let mut once = EchoMap::new(crate::nav::echo_map::EchoMapConfig::default());
+        once.update(pose, &wall, 0.0);
+        assert_eq!(Clearance::of(&past, &once, pose, &c, true).map, LOOK_AHEAD);
+        // Beyond `settled_within` of the disc even a settled wall yields to the sweep.
+        let mut far = EchoMap::new(crate::nav::echo_map::EchoMapConfig::default());
+        wall[4] = 0.5;
+        for k in 0..3 {
+            far.update(pose, &wall, 0.1 * k as f64);
+        }
+        assert_eq!(Clearance::of(&past, &far, pose, &c, true).map, LOOK_AHEAD);
     }
 }

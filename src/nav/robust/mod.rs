@@ -274,7 +274,9 @@ pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strate
         c.retreat.filter(|_| alone).map(|r| Box::new(Retreat::new(r)) as _),
         c.graze.filter(|_| alone).map(|g| Box::new(Graze::new(g, sonar.sigma_m, sonar.range_fraction)) as _),
         // (approach's yield comes last: it is the weakest take-over)
-        c.approach.map(|_| Box::new(Yield) as _),
+        c.approach.map(|a| {
+            Box::new(Yield { still: a.window_for(sonar.sigma_m, sonar.range_fraction, dt) > 2 }) as _
+        }),
     ];
     list.into_iter().flatten().collect()
 }
@@ -291,7 +293,15 @@ pub struct RobustNavigator {
     trail: Trail,
     strategies: Vec<Box<dyn Strategy>>,
     strengths: Vec<f64>,
+    /// Whether the sonars may miss echoes, by their datasheet.
+    echoes_may_miss: bool,
+    /// Whether they may not hear flat walls met at a glancing angle, by their datasheet.
+    walls_unheard: bool,
 }
+
+/// Share of a free reading's evidence that a settled wall of the echo map loses when the sonars
+/// may not hear walls (a quarter: a wall heard four times outlasts sixteen readings past it).
+const UNHEARD_WALL_MISS_SHARE: f32 = 0.25;
 
 /// The echo map's half extent for a target at `target` (odometry frame: from the start): the
 /// configured one, or enough to hold the target and the route's planning margin round it. A way
@@ -315,6 +325,8 @@ impl RobustNavigator {
             map_sized: false,
             trail: Trail::default(),
             strategies: strategies(&config, &Datasheet::default()),
+            echoes_may_miss: false,
+            walls_unheard: false,
             config,
         })
     }
@@ -355,6 +367,9 @@ impl Driver for RobustNavigator {
     fn on_start(&mut self, spec: &Datasheet) {
         // What the sensors' datasheet says (their stated error model), never their errors.
         self.strategies = strategies(&self.config, spec);
+        let sonar = &spec.sonar_noise;
+        self.echoes_may_miss = sonar.missed_echo_probability > 0.0 || sonar.specular_incidence_deg.is_some();
+        self.walls_unheard = sonar.specular_incidence_deg.is_some();
     }
 
     fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
@@ -370,11 +385,15 @@ impl Driver for RobustNavigator {
             if half_extent > self.config.map.half_extent {
                 self.map = EchoMap::new(EchoMapConfig { half_extent, ..self.config.map });
             }
+            if self.walls_unheard {
+                self.map.walls_may_go_unheard(UNHEARD_WALL_MISS_SHARE);
+            }
         }
         self.map.update(pose, &sensors.sonar, now);
         // The strip ahead, for the stall and the guard: the guard's margins, its defaults when it is off.
         let strip = self.config.guard.unwrap_or_default();
         let mut p = Period::new(sensors, pose, target, now, dt, &mut self.map, &mut self.trail, strip);
+        p.echoes_may_miss = self.echoes_may_miss;
         for s in &mut self.strategies {
             s.perceive(&mut p);
         }

@@ -73,12 +73,17 @@ pub struct Period<'a> {
     pub bearing: f64,
     /// Whether an echo was seen closing in this period (by `approach`).
     pub mover_seen: bool,
+    /// The robot's fastest speed over the readings that sighting rests on, m/s.
+    pub mover_seen_at: f64,
     /// Whether `approach` asks the robot to stop for a closing echo this period.
     pub approaching: bool,
     /// The stall's escape this period.
     pub escape: Escape,
     /// How the robot gives way this period.
     pub giving_way: GivingWay,
+    /// Whether the sonars may miss an echo (missed or specular, by their datasheet): then one
+    /// sweep showing a cell free does not outweigh the map's settled evidence near the robot.
+    pub echoes_may_miss: bool,
     strip: GuardConfig,
     clearance: Option<Clearance>,
 }
@@ -108,9 +113,11 @@ impl<'a> Period<'a> {
             trail,
             route_goal: None,
             mover_seen: false,
+            mover_seen_at: 0.0,
             approaching: false,
             escape: Escape::None,
             giving_way: GivingWay::None,
+            echoes_may_miss: false,
             strip,
             clearance: None,
         }
@@ -119,9 +126,9 @@ impl<'a> Period<'a> {
     /// How far the strip ahead is clear (by this sweep and the map), measured once and again
     /// only after the map changed.
     pub fn clearance(&mut self) -> Clearance {
-        *self
-            .clearance
-            .get_or_insert_with(|| Clearance::of(&self.sensors.sonar, self.map, self.pose, &self.strip))
+        *self.clearance.get_or_insert_with(|| {
+            Clearance::of(&self.sensors.sonar, self.map, self.pose, &self.strip, self.echoes_may_miss)
+        })
     }
 
     /// The strip's settings (the guard's, or its defaults when it is off).
@@ -232,10 +239,10 @@ mod tests {
         });
         assert!(ahead.is_some_and(|c| c.left > 0.0 && c.left == c.right), "{ahead:?}");
         let turning = WheelCommand { left: 0.05, right: 0.15 };
-        assert_eq!(with_period(MAX_RANGE, |p| Yield.take_over(p, turning)), None);
+        assert_eq!(with_period(MAX_RANGE, |p| Yield { still: false }.take_over(p, turning)), None);
         let (taken, mode) = with_period(MAX_RANGE, |p| {
             p.approaching = true;
-            (Yield.take_over(p, turning), p.giving_way)
+            (Yield { still: false }.take_over(p, turning), p.giving_way)
         });
         let taken = taken.expect("takes over");
         assert!(
@@ -243,5 +250,12 @@ mod tests {
             "stops, keeps turning: {taken:?}"
         );
         assert_eq!(mode, GivingWay::Yield);
+        // With noisy sonars (whose closing rates need a second of slowly turning readings) the
+        // robot stops turning too.
+        let still = with_period(MAX_RANGE, |p| {
+            p.approaching = true;
+            Yield { still: true }.take_over(p, turning)
+        });
+        assert_eq!(still, Some(WheelCommand { left: 0.0, right: 0.0 }));
     }
 }

@@ -4,7 +4,11 @@
 //! in front, but a mover whose way runs through where the robot stands hits it all the same: in
 //! the crossing suite most contacts came while the robot stood yielding. When the approach is
 //! seen again although the robot stands (less than `standing` m/s), the robot's own motion
-//! explains none of the closing: the mover is coming at it. The robot then backs straight up at
+//! explains none of the closing: the mover is coming at it. With noisy sonars the closing rate
+//! is fitted over a second or so of readings, and the robot must have stood through all of
+//! them: a window partly driven can hold a cone's edge sweeping along a still obstacle, which
+//! reads faster than the robot drives (in BARN's `world_29` with the typical noise profile, 26
+//! retreats, each backing away from a cylinder it then drove up to again). The robot then backs straight up at
 //! `speed` for `hold` s after each such sighting, at most `max_distance` m in one retreat. No
 //! sonar looks behind, so it backs up only where its disc has been: the point `check` m behind
 //! it must lie within `tolerance` m of the trail of its own dead-reckoned positions (kept at
@@ -100,14 +104,15 @@ impl Retreat {
         Retreat { config, until: f64::NEG_INFINITY, from: None, retreats: 0 }
     }
 
-    /// Takes the period's pose and speed (m/s) and whether the approach was seen this period,
-    /// and extends `trail`; returns the backing-up speed (m/s, positive) to drive at, if the
-    /// robot should retreat.
+    /// Takes the period's pose and speed (m/s), whether the approach was seen this period and
+    /// the robot's fastest speed over the readings it was seen in (m/s), and extends `trail`;
+    /// returns the backing-up speed (m/s, positive) to drive at, if the robot should retreat.
     pub fn update(
         &mut self,
         pose: OdomPose,
         speed: f64,
         approach_seen: bool,
+        seen_at: f64,
         now: f64,
         trail: &mut Trail,
     ) -> Option<f64> {
@@ -118,7 +123,8 @@ impl Retreat {
         if !backing {
             trail.extend(here, c.trail_length);
         }
-        if approach_seen && (backing || speed.abs() < c.standing) {
+        let standing = speed.abs() < c.standing && seen_at < c.standing;
+        if approach_seen && (backing || standing) {
             if !backing {
                 self.retreats += 1;
                 self.from = Some(here);
@@ -145,7 +151,7 @@ impl Strategy for Retreat {
         "retreat"
     }
     fn take_over(&mut self, p: &mut Period<'_>, _command: WheelCommand) -> Option<WheelCommand> {
-        let v = self.update(p.pose, p.speed(), p.mover_seen, p.now, p.trail)?;
+        let v = self.update(p.pose, p.speed(), p.mover_seen, p.mover_seen_at, p.now, p.trail)?;
         p.giving_way = GivingWay::Retreat;
         // Straight back along the trail: the sonars do not look behind, the trail vouches.
         Some(WheelCommand { left: -v, right: -v })
@@ -169,27 +175,27 @@ mod tests {
         let (mut r, mut trail) = (Retreat::new(c), Trail::default());
         // Drive 3.5 m along +x at 0.1 m/s: no approach, no retreat.
         for k in 0..350 {
-            assert_eq!(r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64, &mut trail), None);
+            assert_eq!(r.update(at(0.01 * k as f64), 0.1, false, 0.1, 0.1 * k as f64, &mut trail), None);
         }
         // Seen while still driving: the stop is the approach's business, not a retreat.
-        assert_eq!(r.update(at(3.5), 0.1, true, 35.0, &mut trail), None);
+        assert_eq!(r.update(at(3.5), 0.1, true, 0.1, 35.0, &mut trail), None);
         // Seen again while standing: back up, and keep on for the hold after the last sighting.
-        assert_eq!(r.update(at(3.5), 0.0, true, 35.1, &mut trail), Some(c.speed));
+        assert_eq!(r.update(at(3.5), 0.0, true, 0.0, 35.1, &mut trail), Some(c.speed));
         assert_eq!(r.retreats, 1);
         assert_eq!(
-            r.update(at(3.49), -0.1, false, 35.1 + c.hold - 0.1, &mut trail),
+            r.update(at(3.49), -0.1, false, 0.1, 35.1 + c.hold - 0.1, &mut trail),
             Some(c.speed),
             "within the hold"
         );
         assert_eq!(
-            r.update(at(3.48), -0.1, false, 35.1 + c.hold + 0.1, &mut trail),
+            r.update(at(3.48), -0.1, false, 0.1, 35.1 + c.hold + 0.1, &mut trail),
             None,
             "the hold is over"
         );
         // The longest retreat ends it, however long the approach lasts.
         let (mut x, mut t) = (3.48, 40.0);
-        assert_eq!(r.update(at(x), 0.0, true, t, &mut trail), Some(c.speed));
-        while r.update(at(x), -0.1, true, t, &mut trail).is_some() {
+        assert_eq!(r.update(at(x), 0.0, true, 0.0, t, &mut trail), Some(c.speed));
+        while r.update(at(x), -0.1, true, 0.1, t, &mut trail).is_some() {
             x -= 0.01;
             t += 0.1;
             assert!(x > 0.0, "never stopped");
@@ -202,20 +208,49 @@ mod tests {
     fn no_retreat_where_the_robot_has_not_been() {
         let (mut r, mut trail) = (Retreat::new(RetreatConfig::default()), Trail::default());
         // Just started: nothing behind is vouched for.
-        assert_eq!(r.update(at(0.0), 0.0, true, 0.0, &mut trail), None);
+        assert_eq!(r.update(at(0.0), 0.0, true, 0.0, 0.0, &mut trail), None);
         // Turned half round after driving: what lies behind now is the way ahead, never driven.
         for k in 0..50 {
-            r.update(at(0.01 * k as f64), 0.1, false, 0.1 * k as f64, &mut trail);
+            r.update(at(0.01 * k as f64), 0.1, false, 0.1, 0.1 * k as f64, &mut trail);
         }
         let turned = OdomPose { position: Point::new(0.5, 0.0), heading: std::f64::consts::PI };
-        assert_eq!(r.update(turned, 0.0, true, 6.0, &mut trail), None);
-        assert_eq!(r.update(at(0.5), 0.0, true, 6.1, &mut trail), Some(0.1), "facing the way it came from");
+        assert_eq!(r.update(turned, 0.0, true, 0.0, 6.0, &mut trail), None);
+        assert_eq!(
+            r.update(at(0.5), 0.0, true, 0.0, 6.1, &mut trail),
+            Some(0.1),
+            "facing the way it came from"
+        );
         // Backing up to the trail's first point: beyond it nothing is vouched for.
         let mut x = 0.5;
-        while r.update(at(x), -0.1, true, 6.2 + (0.5 - x), &mut trail).is_some() {
+        while r.update(at(x), -0.1, true, 0.1, 6.2 + (0.5 - x), &mut trail).is_some() {
             x -= 0.01;
         }
         // The trail begins at 0: the point 0.1 m behind stays within 4 cm of it down to 0.06.
         assert!((x - 0.06).abs() < 0.011, "stopped at {x:.3}");
+    }
+
+    #[test]
+    fn a_sighting_from_readings_partly_driven_begins_no_retreat() {
+        let c = RetreatConfig::default();
+        let (mut r, mut trail) = (Retreat::new(c), Trail::default());
+        for k in 0..100 {
+            r.update(at(0.01 * k as f64), 0.1, false, 0.1, 0.1 * k as f64, &mut trail);
+        }
+        // Stopped now, but the closing was fitted over readings taken while still driving at
+        // up to 0.1 m/s: what it saw may be a cone's edge sweeping along a still obstacle.
+        for k in 0..10 {
+            let t = 10.0 + 0.1 * k as f64;
+            assert_eq!(
+                r.update(at(1.0), 0.0, true, 0.1 - 0.008 * k as f64, t, &mut trail),
+                None,
+                "period {k}"
+            );
+        }
+        assert_eq!(r.retreats, 0);
+        // Seen again once every reading it rests on was taken standing: back up.
+        assert_eq!(r.update(at(1.0), 0.0, true, 0.01, 11.0, &mut trail), Some(c.speed));
+        assert_eq!(r.retreats, 1);
+        // Backing up, a sighting keeps the retreat on whatever the speed it was fitted over.
+        assert_eq!(r.update(at(0.99), -0.1, true, 0.1, 11.0 + c.hold - 0.1, &mut trail), Some(c.speed));
     }
 }
