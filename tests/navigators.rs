@@ -523,6 +523,42 @@ fn robust_gets_through_a_barn_world_with_typical_noise() {
     }
 }
 
+/// Two 4 × 4 m rooms side by side, joined by a 0.9 m door in the far corner of the wall between
+/// them: the straight line from the start to the target runs into the wall.
+const TWO_ROOMS: &str = r#"World(
+    name: "two_rooms",
+    robot: (position: (1.5, 1.2), heading_deg: 0.0),
+    target: Fixed((6.5, 1.2)),
+    obstacles: [
+        Polyline(points: [(0.0, 0.0), (8.0, 0.0), (8.0, 4.0), (0.0, 4.0), (0.0, 0.0)], thickness: 0.2),
+        Polyline(points: [(4.0, 0.0), (4.0, 2.9)], thickness: 0.2),
+        Polyline(points: [(4.0, 3.8), (4.0, 4.0)], thickness: 0.2),
+    ],
+    time_limit: 600.0,
+    reach_radius: 0.2,
+)"#;
+
+#[test]
+fn robust_finds_the_door_out_of_a_room_with_exact_and_with_noisy_sensors() {
+    // The shortest way for the robot's disc is 6.2 m. Robust with exact sensors drives 7.2 m
+    // (path ratio 1.16); with the typical noise profile, seeds 0-5, 6.4-7.4 m (1.03-1.19;
+    // 0.14.0's navigator, whose mover strategies backed up on noisy walls: 6.4-8.3 m).
+    let w = world_from(TWO_ROOMS);
+    let optimal = neurofuzzy_nav::planner::shortest_path(&w, &Default::default()).unwrap().length;
+    assert!((optimal - 6.2).abs() < 0.2, "shortest way {optimal} m");
+    let (o, path, target) = drive("robust", &w);
+    assert!(o.reached && o.collisions == 0, "exact: {}", o.summary());
+    assert!(path.last().unwrap().distance(target) <= w.reach_radius + 0.01);
+    assert!(o.path_length_m <= 1.5 * optimal, "exact: path ratio {}", o.path_length_m / optimal);
+    let typical = NoiseModel::typical();
+    for seed in 0..4 {
+        let (o, miss) = drive_noisy(Choice::named("robust"), &w, &typical, seed, 600.0);
+        assert!(o.reached && o.collisions == 0, "seed {seed}: {}", o.summary());
+        assert!(miss <= w.reach_radius + 0.01, "seed {seed}: ends {miss} m from the target");
+        assert!(o.path_length_m <= 1.3 * optimal, "seed {seed}: path ratio {}", o.path_length_m / optimal);
+    }
+}
+
 #[test]
 fn the_dropout_bridge_is_inert_with_exact_sensors() {
     let w = world("complex_static");
