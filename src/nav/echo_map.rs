@@ -110,7 +110,12 @@ impl EchoMap {
 
     /// The share of a free reading's evidence cell `k` loses.
     fn miss_share(&self, k: usize) -> f32 {
-        if self.current(k) >= SETTLED { self.settled_miss_share } else { 1.0 }
+        // Exact sensors' maps (share 1) skip the look-up: this runs for every cell a cone carves.
+        if self.settled_miss_share < 1.0 && self.current(k) >= SETTLED {
+            self.settled_miss_share
+        } else {
+            1.0
+        }
     }
 
     /// The settings.

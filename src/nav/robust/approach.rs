@@ -171,6 +171,8 @@ impl Approach {
     /// robot should yield now.
     pub fn update(&mut self, sonar: &[f64; COUNT], speed: f64, turn_rate: f64, dt: f64, now: f64) -> bool {
         let comparable = turn_rate.abs() <= self.config.max_turn_rate && dt > 0.0;
+        // The speed now, unless a fitted window says otherwise.
+        self.rated_speed = speed.abs();
         // Each sonar's rate of change, m/s, where there is one, and the robot's speed over it.
         let (rates, speed): ([Option<f64>; COUNT], f64) = if self.window > 2 {
             match self.fitted_rates(sonar, speed, comparable, dt) {
@@ -178,13 +180,9 @@ impl Approach {
                     self.rated_speed = fastest;
                     (rates.map(|r| r.is_finite().then_some(r)), mean_speed)
                 }
-                None => {
-                    self.rated_speed = speed.abs();
-                    ([None; COUNT], speed)
-                }
+                None => ([None; COUNT], speed),
             }
         } else {
-            self.rated_speed = speed.abs();
             let previous = self.previous.replace(*sonar);
             let rates = std::array::from_fn(|i| {
                 let (d, p) = (sonar[i], previous.map_or(MAX_RANGE, |p| p[i]));

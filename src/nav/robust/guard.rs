@@ -41,7 +41,7 @@ pub struct GuardConfig {
     /// the cone reads past it), map cells within this of the disc's front whose evidence is at
     /// least `settled` stay obstacles although the current sweep shows them free, m.
     pub settled_within: f64,
-    /// See `settled_within`: evidence of a few echoes (each adds 1).
+    /// See `settled_within`: evidence of a few echoes (the echo map's own `SETTLED`, two).
     pub settled: f32,
 }
 
@@ -54,7 +54,7 @@ impl Default for GuardConfig {
             max_reverse: 0.0,
             near: 0.1,
             settled_within: 0.2,
-            settled: 2.0,
+            settled: crate::nav::echo_map::SETTLED,
         }
     }
 }

@@ -245,6 +245,8 @@ pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strate
     let (sonar, dt) = (&spec.sonar_noise, spec.control_period);
     let c = config;
     let alone = spec.other_robots == 0;
+    // Readings the approach fits its closing rate over, for these sonars.
+    let window = |a: &ApproachConfig| a.window_for(sonar.sigma_m, sonar.range_fraction, dt);
     let list: [Option<Box<dyn Strategy>>; 10] = [
         // sense
         c.dropout.map(|d| {
@@ -254,14 +256,8 @@ pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strate
         // perceive
         c.route.map(|r| Box::new(Route::new(r)) as _),
         c.memory.map(|m| Box::new(StateMemory::new(m)) as _),
-        c.approach.map(|a| {
-            Box::new(Approach::with_noise(
-                a,
-                a.window_for(sonar.sigma_m, sonar.range_fraction, dt),
-                sonar.sigma_m,
-                sonar.range_fraction,
-            )) as _
-        }),
+        c.approach
+            .map(|a| Box::new(Approach::with_noise(a, window(&a), sonar.sigma_m, sonar.range_fraction)) as _),
         // propose
         c.stall.map(|s| Box::new(Stall::new(s)) as _),
         c.pursuit.map(|p| Box::new(Pursuit(p)) as _),
@@ -274,9 +270,7 @@ pub fn strategies(config: &RobustConfig, spec: &Datasheet) -> Vec<Box<dyn Strate
         c.retreat.filter(|_| alone).map(|r| Box::new(Retreat::new(r)) as _),
         c.graze.filter(|_| alone).map(|g| Box::new(Graze::new(g, sonar.sigma_m, sonar.range_fraction)) as _),
         // (approach's yield comes last: it is the weakest take-over)
-        c.approach.map(|a| {
-            Box::new(Yield { still: a.window_for(sonar.sigma_m, sonar.range_fraction, dt) > 2 }) as _
-        }),
+        c.approach.map(|a| Box::new(Yield { still: window(&a) > 2 }) as _),
     ];
     list.into_iter().flatten().collect()
 }
