@@ -295,13 +295,23 @@ impl EchoMap {
     }
 
     /// The map's obstacles inflated by `inflate` m, as a grid over the rectangle holding `a`
-    /// and `b` with `margin` m around (clipped to the map).
-    pub(crate) fn planning_grid(&self, a: Point, b: Point, inflate: f64, margin: f64) -> OccupancyGrid {
+    /// and `b` with `margin` m around, clipped to the map and to `window` m from `a` along
+    /// each axis.
+    pub(crate) fn planning_grid(
+        &self,
+        a: Point,
+        b: Point,
+        inflate: f64,
+        margin: f64,
+        window: f64,
+    ) -> OccupancyGrid {
         let c = self.config.cell;
         // The map is square: one range clips both axes.
         let clip = |v: f64| v.clamp(self.origin.x, self.origin.x + self.n as f64 * c);
-        let lo = Point::new(clip(a.x.min(b.x) - margin), clip(a.y.min(b.y) - margin));
-        let hi = Point::new(clip(a.x.max(b.x) + margin), clip(a.y.max(b.y) + margin));
+        let (wx, wy) =
+            (|v: f64| v.clamp(a.x - window, a.x + window), |v: f64| v.clamp(a.y - window, a.y + window));
+        let lo = Point::new(clip(wx(a.x.min(b.x) - margin)), clip(wy(a.y.min(b.y) - margin)));
+        let hi = Point::new(clip(wx(a.x.max(b.x) + margin)), clip(wy(a.y.max(b.y) + margin)));
         let (nx, ny) =
             (((hi.x - lo.x) / c).ceil().max(1.0) as usize, ((hi.y - lo.y) / c).ceil().max(1.0) as usize);
         let mut grid = OccupancyGrid::new(lo, c, nx, ny);
@@ -463,7 +473,7 @@ mod tests {
     fn the_planning_grid_inflates_the_echoes() {
         let mut m = EchoMap::new(EchoMapConfig::default());
         m.update(OdomPose::default(), &sweep(1.0), 0.0);
-        let g = m.planning_grid(Point::new(0.0, 0.0), Point::new(3.0, 0.0), 0.2, 1.0);
+        let g = m.planning_grid(Point::new(0.0, 0.0), Point::new(3.0, 0.0), 0.2, 1.0, f64::INFINITY);
         let (i, j) = g.cell_floor(1.1, 0.0);
         assert!(g.blocked[j * g.nx + i]);
         let (i, j) = g.cell_floor(1.1, 0.28);

@@ -34,6 +34,18 @@ impl OccupancyGrid {
             .all(|p| !self.blocked_at(p))
     }
 
+    /// Whether `p` lies on the grid.
+    pub fn contains(&self, p: Point) -> bool {
+        let (fx, fy) = ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
+        fx >= 0.0 && fy >= 0.0 && fx < self.nx as f64 && fy < self.ny as f64
+    }
+
+    /// Whether cell `k` is on the grid's edge.
+    fn on_edge(&self, k: usize) -> bool {
+        let (i, j) = (k % self.nx, k / self.nx);
+        i == 0 || j == 0 || i + 1 == self.nx || j + 1 == self.ny
+    }
+
     /// Whether the cell holding `p` is blocked (outside the grid counts as blocked).
     pub fn blocked_at(&self, p: Point) -> bool {
         let (fx, fy) = ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
@@ -130,7 +142,10 @@ impl OccupancyGrid {
     }
 
     /// Lazy Theta* from `start` (any point) to the first cell whose centre lies in the disc of
-    /// `radius` around `target`.
+    /// `radius` around `target`. A target off the grid is searched for through the grid's edge:
+    /// the way ends at the edge cell whose way plus the straight line from it to the disc is
+    /// shortest (space beyond the grid counts as free), and the plan's length includes that
+    /// line.
     pub fn search(mut self, start: Point, target: Point, radius: f64) -> Result<Plan, PlanError> {
         self.search_with(&mut SearchScratch::default(), start, target, radius)
     }
@@ -177,6 +192,12 @@ impl OccupancyGrid {
         if in_goal(start) {
             return Ok(Plan { points: vec![start], length: 0.0, resolution: self.res });
         }
+        // Off the grid: an edge cell ends the search, its key (g + the straight line on, which
+        // `h` is) being the whole way's. Never the start's own cell: the way would be empty.
+        let beyond = !self.contains(target);
+        let at_goal = |c: usize, here: Point| {
+            if beyond { c != start_cell && self.on_edge(c) } else { in_goal(here) }
+        };
         while let Some(Open { node: c, .. }) = s.open.pop() {
             if s.closed(c) {
                 continue;
@@ -197,8 +218,8 @@ impl OccupancyGrid {
                 s.set(c, best_g, best);
             }
             s.close(c);
-            if in_goal(here) {
-                return Ok(self.trace(c, |k| s.parent(k), n, start, target, radius));
+            if at_goal(c, here) {
+                return Ok(self.trace(c, |k| s.parent(k), n, start, target, radius, beyond));
             }
             let p = s.parent(c);
             let (gp, from) = (s.g(p), pos(p));
@@ -227,7 +248,10 @@ impl OccupancyGrid {
         )
     }
 
-    /// The path back from the goal cell, its last segment cut where it enters the disc.
+    /// The path back from the goal cell, its last segment cut where it enters the disc (or, for
+    /// a target off the grid, ending at the edge cell, the straight line on counted in the
+    /// length).
+    #[allow(clippy::too_many_arguments)]
     fn trace(
         &self,
         goal: usize,
@@ -236,6 +260,7 @@ impl OccupancyGrid {
         start: Point,
         target: Point,
         radius: f64,
+        beyond: bool,
     ) -> Plan {
         let mut points = vec![self.centre(goal)];
         let mut k = goal;
@@ -244,6 +269,11 @@ impl OccupancyGrid {
             points.push(if k == start_node { start } else { self.centre(k) });
         }
         points.reverse();
+        if beyond {
+            let on = (points[points.len() - 1].distance(target) - radius).max(0.0);
+            let length = crate::geometry::polyline_length(&points) + on;
+            return Plan { points, length, resolution: self.res };
+        }
         // From the last vertex before the disc, straight for the disc's nearest point if it is in
         // sight, else to where the segment to the goal cell crosses the disc's boundary.
         if let [.., a, b] = points[..] {
@@ -378,5 +408,33 @@ mod tests {
         let mut closed = walled(true);
         (26..30).for_each(|j| closed.blocked[j * 40 + 20] = true);
         assert_eq!(closed.search_with(&mut scratch, a, b, 0.2), Err(PlanError::NoPath));
+    }
+
+    #[test]
+    fn a_target_off_the_grid_is_searched_for_through_the_grid_edge() {
+        // The wall with its gap at the top; the target 20 m beyond the grid's right edge (x = 4),
+        // level with the start. The way leaves through the gap and ends on the edge cell whose
+        // way plus the straight line on is shortest.
+        let (a, far) = (Point::new(0.5, 1.5), Point::new(24.0, 1.5));
+        let plan = walled(true).search(a, far, 0.2).unwrap();
+        let end = *plan.points.last().unwrap();
+        assert!(end.x > 3.9, "ends on the right edge: {end:?}");
+        assert!(plan.points.iter().any(|p| p.y > 2.5), "through the gap: {:?}", plan.points);
+        let on = end.distance(far) - 0.2;
+        assert!((plan.length - (crate::geometry::polyline_length(&plan.points) + on)).abs() < 1e-12);
+        // The way back down to the target's level after the gap is left to the straight line:
+        // it ends above the middle, where going on costs no more than turning down inside.
+        assert!(end.y > 1.5, "{end:?}");
+        // Walled in on the grid (a ring of cells round the start): no way to the edge either.
+        let mut closed = walled(true);
+        for k in 0..=10 {
+            for (i, j) in [(k, 10), (k, 20), (0, k + 10), (10, k + 10)] {
+                closed.blocked[j * 40 + i] = true;
+            }
+        }
+        assert_eq!(closed.search(a, far, 0.2), Err(PlanError::NoPath));
+        // A target on the grid is still reached inside it.
+        let inside = walled(true).search(a, Point::new(3.5, 1.5), 0.2).unwrap();
+        assert!(inside.points.last().unwrap().distance(Point::new(3.5, 1.5)) <= 0.2 + 1e-9);
     }
 }

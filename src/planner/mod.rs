@@ -42,7 +42,8 @@ impl Default for PlannerConfig {
 pub struct Plan {
     /// Start, corners, and the point where the path enters the success disc.
     pub points: Vec<Point>,
-    /// Length of the path, m.
+    /// Length of the path, m (a search towards a target off its grid adds the straight line
+    /// from the path's end at the grid's edge to the success disc).
     pub length: f64,
     /// The cell size it was planned on, m.
     pub resolution: f64,

@@ -39,6 +39,13 @@ pub struct RouteConfig {
     pub margin: f64,
     /// Free space around the robot and the target the planner may use, m.
     pub plan_margin: f64,
+    /// The planner's grid reaches at most this far from the robot along each axis, m: a
+    /// farther target is planned for through the grid's edge, the rest of the way counted as
+    /// the straight line (unknown space is free), so that a plan's cost stops growing with the
+    /// distance to the target. The grid's axes are the odometry frame's (the robot's start
+    /// heading), so the default holds every shipped world's plan whole: their targets lie
+    /// within 22 m of the start, which leaves the margin and some wandering away.
+    pub plan_window: f64,
     /// The success disc the route leads into, m (the target's reach radius is not sensed).
     pub goal_radius: f64,
     /// Clearance beyond the robot's radius of the narrow plan, m (negative: nearer than the
@@ -55,6 +62,7 @@ impl Default for RouteConfig {
             lookahead: 0.8,
             margin: 0.0,
             plan_margin: 4.0,
+            plan_window: 30.0,
             goal_radius: 0.1,
             narrow_margin: Some(-0.02),
             narrow_detour: 1.0,
@@ -199,7 +207,8 @@ impl Route {
         margin: f64,
     ) -> (Option<Way>, crate::planner::OccupancyGrid) {
         let inflate = ROBOT_RADIUS + margin;
-        let mut grid = map.planning_grid(here, target, inflate, self.config.plan_margin);
+        let mut grid =
+            map.planning_grid(here, target, inflate, self.config.plan_margin, self.config.plan_window);
         // The robot may stand within the inflation of an echo: the way starts by leaving it
         // for the nearest free cell (away from the echo), not through it.
         let start = if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
@@ -288,6 +297,36 @@ mod tests {
         assert_eq!(route.plans, 2, "replanned before the period was up");
         assert!(g.y.abs() > 0.05, "heads beside the echo: {g:?}");
         assert!(route.path().iter().all(|p| !map.near_obstacle(*p, ROBOT_RADIUS)));
+    }
+
+    #[test]
+    fn a_far_target_is_planned_for_through_the_window_and_a_near_one_as_before() {
+        // A target 60 m ahead, a wall of echoes 2 m ahead across the way from y = -3 to 1.
+        let target = Point::new(60.0, 0.0);
+        let mut map = EchoMap::new(EchoMapConfig { half_extent: 65.0, ..EchoMapConfig::default() });
+        for j in -60..=20 {
+            map.mark_obstacle(cell(40, j), 0.0);
+        }
+        let pose = OdomPose::default();
+        let mut route = Route::new(RouteConfig::default());
+        route.subgoal(&mut map, pose, target, 0.0).unwrap();
+        let end = *route.path().last().unwrap();
+        // Round the wall's upper end, ending on the window's edge 30 m ahead, not at the target.
+        assert!(route.path().iter().any(|p| p.y > 1.0), "{:?}", route.path());
+        assert!((end.x - 30.0).abs() < 0.1, "ends at the window's edge: {end:?}");
+        assert!(route.path().iter().all(|p| p.x.abs() <= 30.0 + 1e-9 && p.y.abs() <= 30.0 + 1e-9));
+        // The grid was clipped to the window: 30 m ahead and the margin behind.
+        let g = route.grid.as_ref().unwrap();
+        assert!((g.nx as f64 * g.res - 34.0).abs() < 0.1, "{} cells", g.nx);
+        // A window holding the whole plan changes nothing: the same way as with no window.
+        let near = Point::new(8.0, 0.0);
+        let way = |window: f64| {
+            let mut route = Route::new(RouteConfig { plan_window: window, ..RouteConfig::default() });
+            route.subgoal(&mut map.clone(), pose, near, 0.0).unwrap();
+            route.path().to_vec()
+        };
+        assert_eq!(way(30.0), way(f64::INFINITY));
+        assert_eq!(*way(30.0).last().unwrap(), *way(12.0).last().unwrap(), "12 m holds 8 m + 4 m");
     }
 
     /// A map holding a wall of echo cells across the way from (0, 0.1) to (2, 0.1), in two
