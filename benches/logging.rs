@@ -3,8 +3,9 @@
 //! `cargo bench --bench logging`. Each round runs the episode unlogged and recorded, in
 //! alternating order, so both see the same machine; the overhead is the median of the per-round
 //! ratios ([`paired`]). Episodes: the README's main job (the Fig 14 run to the target,
-//! 240 s simulated) and 30 s of the moving-obstacle world. `open_close` is the fixed cost of one
-//! recording (stream, blueprint, file, final flush) with nothing logged in it.
+//! 240 s simulated), 30 s of the moving-obstacle world (where the recording's fixed cost
+//! dominates), then every other shipped one-robot world run whole. `open_close` is the fixed
+//! cost of one recording (stream, blueprint, file, final flush) with nothing logged in it.
 
 use std::time::{Duration, Instant};
 
@@ -37,6 +38,11 @@ fn main() {
     for (name, file, time_limit) in [
         ("target_line (full)", "target_line.ron", None),
         ("moving_obstacles 30 s", "moving_obstacles.ron", Some(30.0)),
+        ("moving_obstacles (full)", "moving_obstacles.ron", None),
+        ("target_circle (full)", "target_circle.ron", None),
+        ("training (full)", "training.ron", None),
+        ("u_trap (full)", "u_trap.ron", None),
+        ("complex_static (full)", "complex_static.ron", None),
     ] {
         let world = World::load(format!("{}/worlds/{file}", env!("CARGO_MANIFEST_DIR")).as_ref()).unwrap();
         let config = SimConfig { time_limit, ..SimConfig::default() };
