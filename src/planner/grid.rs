@@ -91,7 +91,8 @@ impl OccupancyGrid {
 
     /// Whether the segment from `a` to `b` crosses only free cells (every cell it touches).
     pub fn line_of_sight(&self, a: Point, b: Point) -> bool {
-        // Amanatides–Woo traversal in cell units.
+        // Amanatides–Woo traversal in cell units. The cell's index is carried along rather than
+        // recomputed (this runs once per expansion of every search: half of a plan's time).
         let to_grid = |p: Point| ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
         let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
         let (mut i, mut j) = (ax.floor() as i64, ay.floor() as i64);
@@ -104,11 +105,11 @@ impl OccupancyGrid {
         let t_dx = if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY };
         let t_dy = if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY };
         let limit = (ie - i).abs() + (je - j).abs() + 2;
+        let (nx, ny) = (self.nx as i64, self.ny as i64);
+        let inside = |i: i64, j: i64| i >= 0 && j >= 0 && i < nx && j < ny;
+        let mut k = j * nx + i;
         for _ in 0..=limit {
-            if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
-                return false;
-            }
-            if self.blocked[j as usize * self.nx + i as usize] {
+            if !inside(i, j) || self.blocked[k as usize] {
                 return false;
             }
             if i == ie && j == je {
@@ -116,25 +117,19 @@ impl OccupancyGrid {
             }
             // Through a corner exactly: both neighbours are touched, step both.
             if (t_max_x - t_max_y).abs() < 1e-12 {
-                let (ci, cj) = (i + si, j + sj);
-                for (x, y) in [(ci, j), (i, cj)] {
-                    if x >= 0
-                        && y >= 0
-                        && x < self.nx as i64
-                        && y < self.ny as i64
-                        && self.blocked[y as usize * self.nx + x as usize]
-                    {
-                        return false;
-                    }
+                if (inside(i + si, j) && self.blocked[(k + si) as usize])
+                    || (inside(i, j + sj) && self.blocked[(k + sj * nx) as usize])
+                {
+                    return false;
                 }
-                (i, j) = (ci, cj);
+                (i, j, k) = (i + si, j + sj, k + si + sj * nx);
                 t_max_x += t_dx;
                 t_max_y += t_dy;
             } else if t_max_x < t_max_y {
-                i += si;
+                (i, k) = (i + si, k + si);
                 t_max_x += t_dx;
             } else {
-                j += sj;
+                (j, k) = (j + sj, k + sj * nx);
                 t_max_y += t_dy;
             }
         }
@@ -203,13 +198,14 @@ impl OccupancyGrid {
                 continue;
             }
             let here = self.centre(c);
+            let around = self.neighbours(c);
             // Lazy Theta*: the parent was assumed visible; if not, take the best closed
             // neighbour instead.
             if !self.line_of_sight(pos(s.parent(c)), here) {
                 let (mut best, mut best_g) = (s.parent(c), f64::INFINITY);
-                for t in self.neighbours(c) {
+                for &(t, centre) in around.iter().flatten() {
                     if s.closed(t) {
-                        let cand = s.g(t) + self.centre(t).distance(here);
+                        let cand = s.g(t) + centre.distance(here);
                         if cand < best_g {
                             (best, best_g) = (t, cand);
                         }
@@ -223,11 +219,10 @@ impl OccupancyGrid {
             }
             let p = s.parent(c);
             let (gp, from) = (s.g(p), pos(p));
-            for t in self.neighbours(c) {
+            for &(t, centre) in around.iter().flatten() {
                 if s.closed(t) || self.blocked[t] {
                     continue;
                 }
-                let centre = self.centre(t);
                 let cand = gp + from.distance(centre);
                 if cand < s.g(t) {
                     s.set(t, cand, p);
@@ -238,14 +233,29 @@ impl OccupancyGrid {
         Err(PlanError::NoPath)
     }
 
-    fn neighbours(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+    /// The eight cells round cell `k` with their centres, row by row from below (`None` off the
+    /// grid); the centres as [`OccupancyGrid::centre`] gives them, without its division.
+    fn neighbours(&self, k: usize) -> [Option<(usize, Point)>; 8] {
         let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
-        (-1..=1i64).flat_map(move |dj| (-1..=1i64).map(move |di| (i + di, j + dj))).filter_map(
-            move |(x, y)| {
-                let inside = x >= 0 && y >= 0 && x < self.nx as i64 && y < self.ny as i64 && (x, y) != (i, j);
-                inside.then(|| y as usize * self.nx + x as usize)
-            },
-        )
+        let mut out = [None; 8];
+        let mut n = 0;
+        for dj in -1..=1i64 {
+            for di in -1..=1i64 {
+                if (di, dj) == (0, 0) {
+                    continue;
+                }
+                let (x, y) = (i + di, j + dj);
+                if x >= 0 && y >= 0 && x < self.nx as i64 && y < self.ny as i64 {
+                    let centre = Point::new(
+                        self.origin.x + (x as f64 + 0.5) * self.res,
+                        self.origin.y + (y as f64 + 0.5) * self.res,
+                    );
+                    out[n] = Some((y as usize * self.nx + x as usize, centre));
+                }
+                n += 1;
+            }
+        }
+        out
     }
 
     /// The path back from the goal cell, its last segment cut where it enters the disc (or, for
@@ -386,6 +396,97 @@ mod tests {
             }
         }
         g
+    }
+
+    /// The traversal as first written, cell index recomputed at every step: the reference.
+    fn line_of_sight_reference(g: &OccupancyGrid, a: Point, b: Point) -> bool {
+        // Amanatides–Woo traversal in cell units.
+        let to_grid = |p: Point| ((p.x - g.origin.x) / g.res, (p.y - g.origin.y) / g.res);
+        let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
+        let (mut i, mut j) = (ax.floor() as i64, ay.floor() as i64);
+        let (ie, je) = (bx.floor() as i64, by.floor() as i64);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
+        let next = |v: f64, s: i64| if s > 0 { v.floor() + 1.0 } else { v.floor() };
+        let mut t_max_x = if dx != 0.0 { (next(ax, si) - ax) / dx } else { f64::INFINITY };
+        let mut t_max_y = if dy != 0.0 { (next(ay, sj) - ay) / dy } else { f64::INFINITY };
+        let t_dx = if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY };
+        let t_dy = if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY };
+        let limit = (ie - i).abs() + (je - j).abs() + 2;
+        for _ in 0..=limit {
+            if i < 0 || j < 0 || i >= g.nx as i64 || j >= g.ny as i64 {
+                return false;
+            }
+            if g.blocked[j as usize * g.nx + i as usize] {
+                return false;
+            }
+            if i == ie && j == je {
+                return true;
+            }
+            // Through a corner exactly: both neighbours are touched, step both.
+            if (t_max_x - t_max_y).abs() < 1e-12 {
+                let (ci, cj) = (i + si, j + sj);
+                for (x, y) in [(ci, j), (i, cj)] {
+                    if x >= 0
+                        && y >= 0
+                        && x < g.nx as i64
+                        && y < g.ny as i64
+                        && g.blocked[y as usize * g.nx + x as usize]
+                    {
+                        return false;
+                    }
+                }
+                (i, j) = (ci, cj);
+                t_max_x += t_dx;
+                t_max_y += t_dy;
+            } else if t_max_x < t_max_y {
+                i += si;
+                t_max_x += t_dx;
+            } else {
+                j += sj;
+                t_max_y += t_dy;
+            }
+        }
+        true
+    }
+
+    #[test]
+    fn the_line_of_sight_is_the_reference_traversal_bit_for_bit() {
+        // Random grids and segments, ends on and off the grid, on cell corners and edges, and
+        // along rows, columns and diagonals (the corner case).
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (mut seen, mut clear) = (0, 0);
+        for _ in 0..200 {
+            let mut g = OccupancyGrid::new(Point::new(-1.3, 0.7), 0.05, 60, 45);
+            let fill = rng.random_range(0.0..0.3);
+            g.blocked.iter_mut().for_each(|b| *b = rng.random_bool(fill));
+            let point = |rng: &mut rand_chacha::ChaCha8Rng| match rng.random_range(0..4) {
+                0 => Point::new(rng.random_range(-1.6..1.9), rng.random_range(0.4..3.3)),
+                1 => Point::new(
+                    -1.3 + 0.05 * rng.random_range(0..60) as f64,
+                    0.7 + 0.05 * rng.random_range(0..45) as f64,
+                ),
+                _ => g.centre(rng.random_range(0..60 * 45)),
+            };
+            for _ in 0..200 {
+                let a = point(&mut rng);
+                let b = match rng.random_range(0..4) {
+                    0 => Point::new(a.x + 0.05 * rng.random_range(-20..20) as f64, a.y),
+                    1 => Point::new(a.x, a.y + 0.05 * rng.random_range(-20..20) as f64),
+                    2 => {
+                        let d = 0.05 * rng.random_range(-20..20) as f64;
+                        Point::new(a.x + d, a.y + d)
+                    }
+                    _ => point(&mut rng),
+                };
+                let los = g.line_of_sight(a, b);
+                assert_eq!(los, line_of_sight_reference(&g, a, b), "{a:?} -> {b:?}");
+                seen += 1;
+                clear += los as usize;
+            }
+        }
+        assert!(clear > seen / 10 && clear < seen * 9 / 10, "{clear} of {seen} clear");
     }
 
     #[test]
