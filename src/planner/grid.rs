@@ -93,18 +93,8 @@ impl OccupancyGrid {
     pub fn line_of_sight(&self, a: Point, b: Point) -> bool {
         // Amanatides–Woo traversal in cell units. The cell's index is carried along rather than
         // recomputed (this runs once per expansion of every search: half of a plan's time).
-        let to_grid = |p: Point| ((p.x - self.origin.x) / self.res, (p.y - self.origin.y) / self.res);
-        let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
-        let (mut i, mut j) = (ax.floor() as i64, ay.floor() as i64);
-        let (ie, je) = (bx.floor() as i64, by.floor() as i64);
-        let (dx, dy) = (bx - ax, by - ay);
-        let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
-        let next = |v: f64, s: i64| if s > 0 { v.floor() + 1.0 } else { v.floor() };
-        let mut t_max_x = if dx != 0.0 { (next(ax, si) - ax) / dx } else { f64::INFINITY };
-        let mut t_max_y = if dy != 0.0 { (next(ay, sj) - ay) / dy } else { f64::INFINITY };
-        let t_dx = if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY };
-        let t_dy = if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY };
-        let limit = (ie - i).abs() + (je - j).abs() + 2;
+        let Traversal { mut i, mut j, ie, je, si, sj, mut t_max_x, mut t_max_y, t_dx, t_dy, limit } =
+            Traversal::new(self, a, b);
         let (nx, ny) = (self.nx as i64, self.ny as i64);
         let inside = |i: i64, j: i64| i >= 0 && j >= 0 && i < nx && j < ny;
         let mut k = j * nx + i;
@@ -303,6 +293,48 @@ impl OccupancyGrid {
     }
 }
 
+/// The start of an Amanatides–Woo traversal of the segment `a`→`b` in cell units: the first
+/// and last cells, the step directions, the parameters along the segment of the next column and
+/// row boundaries and between them, and a bound on the steps.
+struct Traversal {
+    i: i64,
+    j: i64,
+    ie: i64,
+    je: i64,
+    si: i64,
+    sj: i64,
+    t_max_x: f64,
+    t_max_y: f64,
+    t_dx: f64,
+    t_dy: f64,
+    limit: i64,
+}
+
+impl Traversal {
+    fn new(grid: &OccupancyGrid, a: Point, b: Point) -> Self {
+        let to_grid = |p: Point| ((p.x - grid.origin.x) / grid.res, (p.y - grid.origin.y) / grid.res);
+        let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
+        let (i, j) = (ax.floor() as i64, ay.floor() as i64);
+        let (ie, je) = (bx.floor() as i64, by.floor() as i64);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
+        let next = |v: f64, s: i64| if s > 0 { v.floor() + 1.0 } else { v.floor() };
+        Traversal {
+            i,
+            j,
+            ie,
+            je,
+            si,
+            sj,
+            t_max_x: if dx != 0.0 { (next(ax, si) - ax) / dx } else { f64::INFINITY },
+            t_max_y: if dy != 0.0 { (next(ay, sj) - ay) / dy } else { f64::INFINITY },
+            t_dx: if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY },
+            t_dy: if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY },
+            limit: (ie - i).abs() + (je - j).abs() + 2,
+        }
+    }
+}
+
 /// The first point of the segment `a`→`b` (with `a` outside, `b` inside) on the circle.
 fn enter_disc(a: Point, b: Point, c: Point, r: f64) -> Point {
     let (dx, dy) = (b.x - a.x, b.y - a.y);
@@ -398,21 +430,10 @@ mod tests {
         g
     }
 
-    /// The traversal as first written, cell index recomputed at every step: the reference.
+    /// The traversal's steps as first written, the cell index recomputed at each: the reference.
     fn line_of_sight_reference(g: &OccupancyGrid, a: Point, b: Point) -> bool {
-        // Amanatides–Woo traversal in cell units.
-        let to_grid = |p: Point| ((p.x - g.origin.x) / g.res, (p.y - g.origin.y) / g.res);
-        let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
-        let (mut i, mut j) = (ax.floor() as i64, ay.floor() as i64);
-        let (ie, je) = (bx.floor() as i64, by.floor() as i64);
-        let (dx, dy) = (bx - ax, by - ay);
-        let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
-        let next = |v: f64, s: i64| if s > 0 { v.floor() + 1.0 } else { v.floor() };
-        let mut t_max_x = if dx != 0.0 { (next(ax, si) - ax) / dx } else { f64::INFINITY };
-        let mut t_max_y = if dy != 0.0 { (next(ay, sj) - ay) / dy } else { f64::INFINITY };
-        let t_dx = if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY };
-        let t_dy = if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY };
-        let limit = (ie - i).abs() + (je - j).abs() + 2;
+        let Traversal { mut i, mut j, ie, je, si, sj, mut t_max_x, mut t_max_y, t_dx, t_dy, limit } =
+            Traversal::new(g, a, b);
         for _ in 0..=limit {
             if i < 0 || j < 0 || i >= g.nx as i64 || j >= g.ny as i64 {
                 return false;
