@@ -4,13 +4,14 @@
 //! alternating order, so both see the same machine; the overhead is the median of the per-round
 //! ratios ([`paired`]). Episodes: the README's main job (the Fig 14 run to the target,
 //! 240 s simulated), 30 s of the moving-obstacle world (where the recording's fixed cost
-//! dominates), then every other shipped one-robot world run whole. `open_close` is the fixed
-//! cost of one recording (stream, blueprint, file, final flush) with nothing logged in it.
+//! dominates), then every other shipped one-robot world run whole, all with the paper's
+//! navigator; then the robust navigator in the worlds it is shown in, recorded with its beliefs
+//! drawn (the logger's default) and without them. `open_close` is the fixed cost of one
+//! recording (stream, blueprint, file, final flush) with nothing logged in it.
 
 use std::time::{Duration, Instant};
 
-use neurofuzzy_nav::fuzzy::Controller;
-use neurofuzzy_nav::nav::{Navigator, NavigatorConfig};
+use neurofuzzy_nav::controllers::{self, Choice};
 use neurofuzzy_nav::rerun_log::{self, RerunLogger};
 use neurofuzzy_nav::ron_file::RonFile;
 use neurofuzzy_nav::sim::{DriverPlugin, Plugin, SimConfig, Simulation};
@@ -35,34 +36,40 @@ fn main() {
         "{:<24} {:>12} {:>12} {:>9} (median of {rounds} rounds)",
         "episode", "unlogged", "rrd file", "ratio"
     );
-    for (name, file, time_limit) in [
-        ("target_line (full)", "target_line.ron", None),
-        ("moving_obstacles 30 s", "moving_obstacles.ron", Some(30.0)),
-        ("moving_obstacles (full)", "moving_obstacles.ron", None),
-        ("target_circle (full)", "target_circle.ron", None),
-        ("training (full)", "training.ron", None),
-        ("u_trap (full)", "u_trap.ron", None),
-        ("complex_static (full)", "complex_static.ron", None),
+    for (name, file, time_limit, controller, beliefs) in [
+        ("target_line (full)", "target_line.ron", None, "paper", true),
+        ("moving_obstacles 30 s", "moving_obstacles.ron", Some(30.0), "paper", true),
+        ("moving_obstacles (full)", "moving_obstacles.ron", None, "paper", true),
+        ("target_circle (full)", "target_circle.ron", None, "paper", true),
+        ("training (full)", "training.ron", None, "paper", true),
+        ("u_trap (full)", "u_trap.ron", None, "paper", true),
+        ("complex_static (full)", "complex_static.ron", None, "paper", true),
+        ("robust u_trap, beliefs", "u_trap.ron", None, "robust", true),
+        ("robust u_trap, none", "u_trap.ron", None, "robust", false),
+        ("robust complex, beliefs", "complex_static.ron", None, "robust", true),
+        ("robust complex, none", "complex_static.ron", None, "robust", false),
+        ("robust movers, beliefs", "moving_obstacles.ron", None, "robust", true),
     ] {
         let world = World::load(format!("{}/worlds/{file}", env!("CARGO_MANIFEST_DIR")).as_ref()).unwrap();
         let config = SimConfig { time_limit, ..SimConfig::default() };
+        let choice = Choice::named(controller);
         let unlogged = || {
             let t = Instant::now();
-            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
+            let mut nav = controllers::build(&choice).unwrap();
             std::hint::black_box(
                 Simulation::new(&world, config.clone())
                     .unwrap()
-                    .run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin]),
+                    .run(&mut [&mut DriverPlugin(nav.as_mut()) as &mut dyn Plugin]),
             );
             t.elapsed()
         };
         let logged = || {
             let t = Instant::now();
-            let mut nav = Navigator::new(Controller::default(), NavigatorConfig::default());
-            let mut log = RerunLogger::new(rerun_log::save_to(&rrd, "bench").unwrap());
+            let mut nav = controllers::build(&choice).unwrap();
+            let mut log = RerunLogger::new(rerun_log::save_to(&rrd, "bench").unwrap()).with_beliefs(beliefs);
             Simulation::new(&world, config.clone())
                 .unwrap()
-                .run(&mut [&mut DriverPlugin(&mut nav) as &mut dyn Plugin, &mut log]);
+                .run(&mut [&mut DriverPlugin(nav.as_mut()) as &mut dyn Plugin, &mut log]);
             log.finish().unwrap();
             t.elapsed()
         };

@@ -1,7 +1,10 @@
 //! What a controller publishes each control period for loggers and recorders: named values on
 //! channels. A channel says once what it carries (its name, a label, a unit), and writers and
 //! readers share that one definition; the simulator passes telemetry on without knowing any
-//! channel.
+//! channel. A navigator's [`Beliefs`] (its map, its route, what it takes for movers) go the same
+//! way, but only when a plugin asks for them: drawing a map costs more than navigating by it.
+
+use crate::geometry::Point;
 
 /// A telemetry channel: where a value goes and what it means.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,18 +40,72 @@ pub trait Mode: Copy + PartialEq + 'static {
     }
 }
 
-/// The values published in one control period: scalars and arrays, by channel.
+/// What a navigator believes about its surroundings this period, in its own odometry frame (the
+/// start at the origin, facing +x; metres): where a viewer draws it beside the truth, a
+/// failure can be seen rather than read from a trace.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Beliefs {
+    /// Where it believes it is, and its heading (rad).
+    pub pose: Option<(Point, f64)>,
+    /// Where it believes the target is.
+    pub target: Option<Point>,
+    /// What drives the wheels this period: the strategy whose command they got ("" if unsaid).
+    pub doing: &'static str,
+    /// The centres of its map's obstacle cells and the cells' side (m), in the periods it
+    /// publishes them (a map changes slowly and is large: not every period).
+    pub map: Option<(f64, Vec<Point>)>,
+    /// The way it means to go, from where it is.
+    pub route: Vec<Point>,
+    /// The point along the way it steers for.
+    pub subgoal: Option<Point>,
+    /// Echoes it takes for movers: where each is now and where it expects it at its horizon.
+    pub movers: Vec<(Point, Point)>,
+}
+
+impl Beliefs {
+    fn clear(&mut self) {
+        self.pose = None;
+        self.target = None;
+        self.doing = "";
+        self.map = None;
+        self.route.clear();
+        self.subgoal = None;
+        self.movers.clear();
+    }
+}
+
+/// The values published in one control period: scalars and arrays, by channel, and the
+/// navigator's beliefs when they are asked for.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Telemetry {
     scalars: Vec<(&'static Channel, f64)>,
     arrays: Vec<(&'static Channel, Vec<f64>)>,
+    /// `Some` while a plugin wants beliefs (kept over [`Telemetry::clear`]).
+    beliefs: Option<Beliefs>,
 }
 
 impl Telemetry {
-    /// Forgets the values (keeping the arrays' buffers).
+    /// Forgets the values (keeping the arrays' buffers, and whether beliefs are wanted).
     pub fn clear(&mut self) {
         self.scalars.clear();
         self.arrays.iter_mut().for_each(|(_, v)| v.clear());
+        if let Some(b) = &mut self.beliefs {
+            b.clear();
+        }
+    }
+    /// Asks the controller for its beliefs from now on (`true`), or stops asking.
+    pub fn want_beliefs(&mut self, wanted: bool) {
+        if wanted != self.beliefs.is_some() {
+            self.beliefs = wanted.then(Beliefs::default);
+        }
+    }
+    /// Where a controller writes its beliefs, if they are wanted this period.
+    pub fn beliefs_mut(&mut self) -> Option<&mut Beliefs> {
+        self.beliefs.as_mut()
+    }
+    /// The beliefs published this period, if they were wanted.
+    pub fn beliefs(&self) -> Option<&Beliefs> {
+        self.beliefs.as_ref()
     }
     /// Publishes (or replaces) a scalar.
     pub fn set(&mut self, channel: &'static Channel, value: f64) {
@@ -114,6 +171,21 @@ mod tests {
         t.clear();
         assert_eq!((t.get(&A), t.array(&B)), (None, None));
         assert_eq!(A.group(), "g");
+    }
+
+    #[test]
+    fn beliefs_are_there_only_while_wanted_and_cleared_each_period() {
+        let mut t = Telemetry::default();
+        assert!(t.beliefs_mut().is_none(), "nobody asked");
+        t.want_beliefs(true);
+        let b = t.beliefs_mut().expect("asked for");
+        b.doing = "pursuit";
+        b.route.push(Point::new(1.0, 2.0));
+        b.map = Some((0.05, vec![Point::new(0.5, 0.5)]));
+        t.clear();
+        assert_eq!(t.beliefs(), Some(&Beliefs::default()), "still wanted, emptied");
+        t.want_beliefs(false);
+        assert!(t.beliefs().is_none());
     }
 
     #[derive(Clone, Copy, Debug, PartialEq)]

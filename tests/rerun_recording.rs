@@ -203,3 +203,146 @@ fn a_fleet_recording_has_each_robots_entities_and_every_plot_tab_has_data() {
     }
     assert_every_map_draws_its_obstacles(&layout, &path);
 }
+
+/// Collects the robust navigator's beliefs and the true pose, period by period.
+#[derive(Default)]
+struct BeliefLog {
+    periods: Vec<(
+        neurofuzzy_nav::telemetry::Beliefs,
+        neurofuzzy_nav::sim::RobotState,
+        neurofuzzy_nav::geometry::Point,
+    )>,
+}
+
+impl Plugin for BeliefLog {
+    fn on_control(&mut self, ctx: &mut neurofuzzy_nav::sim::ControlContext<'_>) {
+        let b = ctx.telemetry.beliefs().expect("asked for").clone();
+        self.periods.push((b, ctx.sim.robot(), ctx.sim.target_position()));
+    }
+    fn wants_beliefs(&self) -> bool {
+        true
+    }
+}
+
+/// The robust navigator in `world` for `seconds`, with `extra` plugins after it: its path.
+fn robust_run(world: &neurofuzzy_nav::world::World, seconds: f64, extra: &mut dyn Plugin) -> Vec<[u64; 2]> {
+    use neurofuzzy_nav::controllers::{self, Choice};
+    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut sim =
+        Simulation::new(world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
+    let mut path = Vec::new();
+    while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin, extra]) {
+        let p = sim.robot().position;
+        path.push([p.x.to_bits(), p.y.to_bits()]);
+    }
+    path
+}
+
+/// Distance from `p` to the nearest obstacle surface of `world`.
+fn to_obstacles(world: &neurofuzzy_nav::world::World, p: neurofuzzy_nav::geometry::Point) -> f64 {
+    world
+        .obstacles
+        .iter()
+        .map(|o| {
+            let outline = o.outline(Default::default());
+            let d = outline
+                .points
+                .windows(2)
+                .map(|s| p.distance_to_segment(s[0], s[1]))
+                .fold(f64::INFINITY, f64::min);
+            (d - outline.half_width).max(0.0)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_robust_navigators_beliefs_lie_where_the_world_is_and_change_nothing() {
+    let world = support::world("complex_static");
+    let start = world.robot.clone();
+    let to_world =
+        |p: neurofuzzy_nav::geometry::Point| start.position + p.rotated(start.heading_deg.to_radians());
+    let mut log = BeliefLog::default();
+    let with = robust_run(&world, 40.0, &mut log);
+    // Asking for beliefs changes nothing the robot does, bit for bit.
+    let without = robust_run(&world, 40.0, &mut |_: &mut neurofuzzy_nav::sim::ControlContext<'_>| {});
+    assert_eq!(with, without);
+    assert_eq!(log.periods.len(), 400);
+    let mut doing = std::collections::BTreeSet::new();
+    let mut maps = 0;
+    for (k, (b, truth, target)) in log.periods.iter().enumerate() {
+        doing.insert(b.doing);
+        // Exact odometry: the believed pose, put in the world by the start pose, is the true one.
+        let (at, heading) = b.pose.expect("a pose every period");
+        assert!(to_world(at).distance(truth.position) < 0.02, "period {k}: {at:?} vs {:?}", truth.position);
+        let turn =
+            neurofuzzy_nav::geometry::wrap_angle(heading + start.heading_deg.to_radians() - truth.heading);
+        // (Measured here: at most 6.6 mm and 0.030 rad in 40 s: the odometer integrates the
+        // wheels' speeds once a period.)
+        assert!(turn.abs() < 0.05, "period {k}: heading off by {turn}");
+        // So is the target, but for that heading's error at its distance (0.03 rad at 13 m is
+        // 0.39 m).
+        let believed = to_world(b.target.expect("a target every period"));
+        let bound = 0.02 + 0.05 * truth.position.distance(*target);
+        assert!(believed.distance(*target) < bound, "period {k}: target believed at {believed:?}");
+        // The route starts where the robot was when it planned and ends at the target it
+        // believes in (its success disc, 0.1 m, and what the estimate moved since the plan, up
+        // to the bound above).
+        if let (Some(first), Some(last)) = (b.route.first(), b.route.last()) {
+            assert!(first.distance(at) < 1.5, "period {k}: the way starts {first:?}, robot at {at:?}");
+            let believed = b.target.expect("a target every period");
+            assert!(
+                last.distance(believed) <= 0.1 + bound,
+                "period {k}: the way ends {last:?}, target {believed:?}"
+            );
+            let goal = b.subgoal.expect("a subgoal with a way");
+            assert!(goal.distance(at) < 1.0, "period {k}: subgoal {goal:?}");
+        }
+        if let Some((cell, _)) = &b.map {
+            maps += 1;
+            assert_eq!(*cell, 0.05);
+        }
+    }
+    assert_eq!(maps, 40, "the map once a second");
+    // The map after 40 s (the pocket's walls seen from inside): most cells on an obstacle's
+    // surface, to a cell's precision. The rest are the arcs of echoes off wall ends and corners
+    // (an echo marks the middle half of its cone's arc: up to 0.33 m aside at 3 m) and the
+    // spots the stall escape marked (1.2-1.4 m off a wall here). A map in another frame would
+    // lie metres off.
+    let last_map = &log.periods.iter().rev().find_map(|(b, _, _)| b.map.as_ref()).unwrap().1;
+    let near = last_map.iter().filter(|&&c| to_obstacles(&world, to_world(c)) <= 0.15).count();
+    assert!(
+        last_map.len() > 300 && 2 * near > last_map.len(),
+        "{near} of {} cells on a wall",
+        last_map.len()
+    );
+    assert!(doing.contains("pursuit"), "{doing:?}");
+}
+
+#[test]
+fn a_robust_recording_draws_its_beliefs_under_the_robot_unless_told_not_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = support::world("complex_static");
+    let rows_of = |drawn: bool| {
+        let path = dir.path().join(format!("{drawn}.rrd"));
+        let mut logger = RerunLogger::new(rerun_log::save_to(&path, "test").unwrap()).with_beliefs(drawn);
+        robust_run(&world, 10.0, &mut logger);
+        logger.finish().unwrap();
+        let (mut rows, mut statics) = (BTreeMap::<String, usize>::new(), BTreeMap::<String, usize>::new());
+        for chunk in chunks(&path) {
+            let entity = chunk.entity_path().to_string();
+            match chunk.timelines().get(&"sim_time".into()) {
+                Some(t) => *rows.entry(entity).or_default() += t.num_rows(),
+                None => *statics.entry(entity).or_default() += chunk.num_rows(),
+            }
+        }
+        (rows, statics)
+    };
+    let (rows, statics) = rows_of(true);
+    for part in ["pose", "target", "route", "subgoal", "movers"] {
+        assert_eq!(rows.get(&format!("/world/map/robot/beliefs/{part}")), Some(&100), "{part}: {rows:?}");
+    }
+    assert_eq!(rows.get("/world/map/robot/beliefs/map"), Some(&10), "once a second");
+    assert!(statics.contains_key("/world/map/robot/beliefs"), "the odometry frame's transform");
+    let (rows, statics) = rows_of(false);
+    assert!(!rows.keys().chain(statics.keys()).any(|e| e.contains("beliefs")), "{rows:?}");
+}

@@ -19,6 +19,10 @@ pub struct Args {
     /// Record the run for the Rerun viewer into this `.rrd` file.
     #[arg(long, value_name = "OUT.rrd")]
     rrd: Option<PathBuf>,
+    /// Leave the navigator's beliefs (its map, route, what it takes for movers, what drives)
+    /// out of the recording.
+    #[arg(long, requires = "rrd")]
+    no_beliefs: bool,
     /// Write the trajectory (one row per control period) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     trace: Option<PathBuf>,
@@ -29,7 +33,8 @@ pub fn run(args: Args) -> CliResult {
     let mut logger = match &args.rrd {
         Some(path) => {
             let layout = rerun_log::layout_for(&args.episode.load_world()?);
-            Some(RerunLogger::new(rerun_log::save_with(path, "nfnav", &layout)?))
+            let rec = rerun_log::save_with(path, "nfnav", &layout)?;
+            Some(RerunLogger::new(rec).with_beliefs(!args.no_beliefs))
         }
         None => None,
     };

@@ -1,7 +1,8 @@
 //! What the simulation thread hands the encoder: a buffer of control periods as plain numbers.
 
+use crate::geometry::Point;
 use crate::robot::sonar::COUNT;
-use crate::telemetry::Channel;
+use crate::telemetry::{Beliefs, Channel};
 
 /// The rule strengths of a batch: a fixed count per period, or none to chart.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -32,6 +33,54 @@ pub(super) struct Batch {
     /// Row-major, `Strengths::PerPeriod(n)` values per period.
     pub strengths: Vec<f32>,
     pub rule_count: Strengths,
+    /// The navigator's beliefs, in the periods it published them.
+    pub beliefs: BeliefRows,
+}
+
+/// The beliefs of a batch's periods as flat columns (odometry frame): each list of points is
+/// flattened, with its count per row.
+#[derive(Default)]
+pub(super) struct BeliefRows {
+    /// The batch rows that have beliefs.
+    pub rows: Vec<usize>,
+    pub poses: Vec<[f32; 2]>,
+    pub doing: Vec<&'static str>,
+    pub route: Vec<[f32; 2]>,
+    pub route_len: Vec<usize>,
+    pub targets: Vec<[f32; 2]>,
+    pub target_len: Vec<usize>,
+    pub subgoals: Vec<[f32; 2]>,
+    pub subgoal_len: Vec<usize>,
+    /// Each mover's echo and the vector to where it is expected.
+    pub movers: Vec<([f32; 2], [f32; 2])>,
+    pub mover_len: Vec<usize>,
+    /// The rows with a map, the map's cell side, and its obstacle cells.
+    pub maps: Vec<(usize, f32, Vec<[f32; 2]>)>,
+}
+
+fn f32s(p: Point) -> [f32; 2] {
+    [p.x as f32, p.y as f32]
+}
+
+impl BeliefRows {
+    /// Adds batch row `row`'s beliefs.
+    pub fn push(&mut self, row: usize, b: &Beliefs) {
+        self.rows.push(row);
+        let (at, _) = b.pose.unwrap_or_default();
+        self.poses.push(f32s(at));
+        self.doing.push(b.doing);
+        self.route.extend(b.route.iter().map(|&p| f32s(p)));
+        self.route_len.push(b.route.len());
+        self.targets.extend(b.target.map(f32s));
+        self.target_len.push(b.target.is_some() as usize);
+        self.subgoals.extend(b.subgoal.map(f32s));
+        self.subgoal_len.push(b.subgoal.is_some() as usize);
+        self.movers.extend(b.movers.iter().map(|&(now, then)| (f32s(now), f32s(then - now))));
+        self.mover_len.push(b.movers.len());
+        if let Some((cell, cells)) = &b.map {
+            self.maps.push((row, *cell as f32, cells.iter().map(|&p| f32s(p)).collect()));
+        }
+    }
 }
 
 impl Batch {
@@ -70,6 +119,31 @@ impl Batch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn beliefs_are_flattened_with_their_counts_per_row() {
+        let mut rows = BeliefRows::default();
+        let mut b = Beliefs {
+            pose: Some((Point::new(1.0, 2.0), 0.5)),
+            target: Some(Point::new(5.0, 2.0)),
+            doing: "pursuit",
+            route: vec![Point::new(1.0, 2.0), Point::new(3.0, 2.0)],
+            subgoal: Some(Point::new(1.8, 2.0)),
+            map: Some((0.05, vec![Point::new(4.0, 4.0)])),
+            movers: vec![(Point::new(2.0, 2.0), Point::new(1.5, 2.0))],
+        };
+        rows.push(0, &b);
+        b = Beliefs { doing: "yield", ..Beliefs::default() };
+        rows.push(3, &b);
+        assert_eq!(rows.rows, [0, 3]);
+        assert_eq!(rows.doing, ["pursuit", "yield"]);
+        assert_eq!((rows.targets.as_slice(), rows.target_len.as_slice()), (&[[5.0, 2.0]][..], &[1, 0][..]));
+        assert_eq!((rows.route.len(), rows.route_len.as_slice()), (2, &[2, 0][..]));
+        assert_eq!((rows.subgoals.as_slice(), rows.subgoal_len.as_slice()), (&[[1.8, 2.0]][..], &[1, 0][..]));
+        assert_eq!(rows.movers, [([2.0, 2.0], [-0.5, 0.0])], "an arrow from the echo to where it goes");
+        assert_eq!(rows.mover_len, [1, 0]);
+        assert_eq!(rows.maps, [(0, 0.05, vec![[4.0, 4.0]])], "the map only where published");
+    }
 
     #[test]
     fn strengths_are_charted_only_when_every_period_has_the_same_count() {

@@ -66,6 +66,7 @@ impl Encoder {
         self.send_movers(&b)?;
         self.send_strengths(&b)?;
         self.send_series(&b)?;
+        self.send_beliefs(&b)?;
         let rows = self.robot_trail.extend(&centres);
         let (robot, color) = (format!("{}/trail", self.paths.robot), self.paths.robot_color);
         self.send_trail(&b, &robot, rows.recent, rows.past, color, None)?;
@@ -193,6 +194,77 @@ impl Encoder {
                 path,
                 [TimeColumn::new_duration_secs(TIMELINE, times.iter().copied())],
                 rerun::Scalars::new(values.iter().copied()).columns_of_unit_batches()?,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The navigator's beliefs under `…/beliefs` (its odometry frame, placed at the start pose):
+    /// where it thinks it is, labelled with what drives, and where the target; its route and subgoal; the echoes it
+    /// takes for movers; its map's obstacle cells, in the periods it published them.
+    fn send_beliefs(&self, b: &Batch) -> StreamResult {
+        let r = &b.beliefs;
+        if r.rows.is_empty() {
+            return Ok(());
+        }
+        let at = |p: &str| self.path(&format!("{}/beliefs/{p}", self.paths.robot));
+        let rows = || r.rows.iter().copied();
+        // Colours and sizes were logged once, statically (the logger's `log_belief_looks`).
+        self.rec.send_columns(
+            at("pose"),
+            index(b, rows()),
+            rerun::Points2D::update_fields()
+                .with_positions(r.poses.clone())
+                .with_labels(r.doing.iter().copied())
+                .columns(std::iter::repeat_n(1, r.rows.len()))?,
+        )?;
+        let mut strips = Vec::with_capacity(r.rows.len());
+        let mut from = 0;
+        for &n in &r.route_len {
+            if n > 0 {
+                strips.push(r.route[from..from + n].to_vec());
+            }
+            from += n;
+        }
+        let with_way: Vec<usize> = r.route_len.iter().map(|&n| (n > 0) as usize).collect();
+        self.rec.send_columns(
+            at("route"),
+            index(b, rows()),
+            rerun::LineStrips2D::update_fields().with_strips(strips).columns(with_way)?,
+        )?;
+        self.rec.send_columns(
+            at("subgoal"),
+            index(b, rows()),
+            rerun::Points2D::update_fields()
+                .with_positions(r.subgoals.clone())
+                .columns(r.subgoal_len.iter().copied())?,
+        )?;
+        self.rec.send_columns(
+            at("target"),
+            index(b, rows()),
+            rerun::Points2D::update_fields()
+                .with_positions(r.targets.clone())
+                .columns(r.target_len.iter().copied())?,
+        )?;
+        self.rec.send_columns(
+            at("movers"),
+            index(b, rows()),
+            rerun::Arrows2D::update_fields()
+                .with_origins(r.movers.iter().map(|m| m.0))
+                .with_vectors(r.movers.iter().map(|m| m.1))
+                .columns(r.mover_len.iter().copied())?,
+        )?;
+        if !r.maps.is_empty() {
+            let cells: Vec<[f32; 2]> = r.maps.iter().flat_map(|m| m.2.iter().copied()).collect();
+            let radii: Vec<f32> =
+                r.maps.iter().flat_map(|m| std::iter::repeat_n(0.5 * m.1, m.2.len())).collect();
+            self.rec.send_columns(
+                at("map"),
+                index(b, r.maps.iter().map(|m| m.0)),
+                rerun::Points2D::update_fields()
+                    .with_positions(cells)
+                    .with_radii(radii)
+                    .columns(r.maps.iter().map(|m| m.2.len()))?,
             )?;
         }
         Ok(())

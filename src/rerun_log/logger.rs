@@ -30,6 +30,8 @@ pub struct RerunLogger {
     robots: Vec<RobotLog>,
     encoder: Option<EncoderThread>,
     error: Option<RerunError>,
+    /// Whether the navigator's beliefs are asked for and drawn (`…/beliefs`).
+    beliefs: bool,
 }
 
 struct RobotLog {
@@ -54,7 +56,21 @@ impl RerunLogger {
 
     /// Logs under `prefix` (e.g. `"memory_off/"`), so several runs share one recording.
     pub fn with_prefix(rec: RecordingStream, prefix: &str) -> Self {
-        RerunLogger { rec, prefix: prefix.to_string(), robots: Vec::new(), encoder: None, error: None }
+        RerunLogger {
+            rec,
+            prefix: prefix.to_string(),
+            robots: Vec::new(),
+            encoder: None,
+            error: None,
+            beliefs: true,
+        }
+    }
+
+    /// Whether to ask the navigator for its beliefs and draw them under each robot's
+    /// `…/beliefs` (on by default; navigators that publish none draw nothing).
+    pub fn with_beliefs(mut self, drawn: bool) -> Self {
+        self.beliefs = drawn;
+        self
     }
 
     /// The first logging error, if any happened.
@@ -166,6 +182,11 @@ impl RerunLogger {
                 &rerun::Points2D::update_fields().with_colors([p.target_color]).with_radii([0.12]),
             )?;
         }
+        if self.beliefs {
+            for i in 0..self.robots.len() {
+                self.log_belief_looks(sim, i)?;
+            }
+        }
         // Movers only translate: each outline is logged once in its own frame, and each period
         // only moves that frame.
         for (i, m) in world.movers.iter().enumerate() {
@@ -184,6 +205,43 @@ impl RerunLogger {
             )?;
         }
         Ok(self.rec.flush_async()?)
+    }
+
+    /// Where robot `i`'s beliefs are drawn (its odometry frame: the start pose, facing +x) and
+    /// how they look, once.
+    fn log_belief_looks(&self, sim: &Simulation, i: usize) -> Result<(), RerunError> {
+        let at = |p: &str| self.path(&format!("{}/beliefs{p}", self.robots[i].paths.robot));
+        let start = sim.robot_of(i);
+        let turn =
+            rerun::RotationAxisAngle::new([0.0, 0.0, 1.0], rerun::Angle::from_radians(start.heading as f32));
+        let origin = [start.position.x as f32, start.position.y as f32, 0.0];
+        self.rec.log_static(at(""), &rerun::Transform3D::from_translation_rotation(origin, turn))?;
+        let (belief, way) = (Color::from_rgb(200, 0, 160), Color::from_rgb(0, 150, 140));
+        self.rec.log_static(
+            at("/pose"),
+            &rerun::Points2D::update_fields().with_colors([belief]).with_radii([0.03]).with_show_labels(true),
+        )?;
+        self.rec.log_static(
+            at("/route"),
+            &rerun::LineStrips2D::update_fields().with_colors([way]).with_radii([0.015]),
+        )?;
+        self.rec.log_static(
+            at("/target"),
+            &rerun::Points2D::update_fields().with_colors([belief]).with_radii([0.06]),
+        )?;
+        self.rec.log_static(
+            at("/subgoal"),
+            &rerun::Points2D::update_fields().with_colors([way]).with_radii([0.05]),
+        )?;
+        self.rec.log_static(
+            at("/movers"),
+            &rerun::Arrows2D::update_fields().with_colors([Color::from_rgb(230, 0, 60)]),
+        )?;
+        self.rec.log_static(
+            at("/map"),
+            &rerun::Points2D::update_fields().with_colors([Color::from_rgb(120, 90, 170)]),
+        )?;
+        Ok(())
     }
 
     /// Copies this period's numbers; nothing is built or sent here.
@@ -216,6 +274,9 @@ impl RerunLogger {
             b.push_series(channel, t, v);
         }
         b.push_strengths(ctx.telemetry.array(&RULE_STRENGTHS));
+        if let Some(beliefs) = ctx.telemetry.beliefs() {
+            b.beliefs.push(b.times.len() - 1, beliefs);
+        }
         log.full_path.push(xy(robot.position));
         if b.len() >= FLUSH_EVERY {
             self.hand_over(i);
@@ -235,6 +296,10 @@ impl Plugin for RerunLogger {
             .collect();
         let r = self.log_static_world(sim);
         self.keep(r);
+    }
+
+    fn wants_beliefs(&self) -> bool {
+        self.beliefs
     }
 
     fn on_control(&mut self, ctx: &mut ControlContext<'_>) {

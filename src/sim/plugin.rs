@@ -34,6 +34,12 @@ pub trait Plugin {
     fn on_step(&mut self, _sim: &Simulation) {}
     /// Once, when the episode ends.
     fn on_finish(&mut self, _sim: &Simulation, _outcome: &Outcome) {}
+    /// Whether it wants the controllers' [`Beliefs`](crate::telemetry::Beliefs) in the
+    /// telemetry (asked once, after every plugin's `on_start`): controllers publish them only
+    /// then.
+    fn wants_beliefs(&self) -> bool {
+        false
+    }
 }
 
 impl ControlContext<'_> {

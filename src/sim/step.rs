@@ -91,6 +91,10 @@ impl Simulation {
             for p in plugins.iter_mut() {
                 p.on_start(self);
             }
+            let wanted = plugins.iter().any(|p| p.wants_beliefs());
+            for r in &mut self.robots {
+                r.telemetry.want_beliefs(wanted);
+            }
         }
         true
     }

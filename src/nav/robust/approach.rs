@@ -19,8 +19,11 @@ use serde::{Deserialize, Serialize};
 
 use super::GivingWay;
 use super::pipeline::{Period, Strategy};
+use crate::geometry::Point;
+use crate::nav::dead_reckoning::OdomPose;
 use crate::robot::WheelCommand;
-use crate::robot::sonar::{ANGLES_DEG, COUNT, MAX_RANGE};
+use crate::robot::sonar::{ANGLES_DEG, COUNT, MAX_RANGE, RING_RADIUS};
+use crate::telemetry::Beliefs;
 
 /// Settings of the approach strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,6 +102,10 @@ pub struct Approach {
     /// The robot's fastest speed over the readings the last update's rates rest on, m/s (the
     /// current speed for the difference of two readings).
     rated_speed: f64,
+    /// Per sonar, the closing speed (m/s) of an echo seen closing in this period.
+    closing: [Option<f64>; COUNT],
+    /// This period's readings and pose, to place what closes in.
+    sighted_from: ([f64; COUNT], OdomPose),
     /// Periods in which the robot yielded.
     pub yields: u64,
 }
@@ -192,16 +199,18 @@ impl Approach {
         };
         self.seen = false;
         for (i, a) in ANGLES_DEG.iter().enumerate() {
-            let closes = rates[i].is_some_and(|rate| {
-                let closing = -speed * a.to_radians().cos() - rate;
+            let closing = rates[i].map(|rate| (-speed * a.to_radians().cos() - rate, rate));
+            let closes = closing.is_some_and(|(closing, rate)| {
                 (self.config.min_closing..=self.config.max_closing).contains(&closing)
                     && -rate > 0.0
                     && sonar[i] / -rate < self.config.horizon
             });
             self.closing_for[i] = if closes { self.closing_for[i] + 1 } else { 0 };
+            self.closing[i] = None;
             if self.closing_for[i] >= self.config.periods {
                 self.until = now + self.config.hold;
                 self.seen = true;
+                self.closing[i] = closing.map(|(_, rate)| -rate);
             }
         }
         let yielding = now < self.until;
@@ -230,9 +239,21 @@ impl Strategy for Approach {
         p.approaching = self.update(&p.sensors.sonar, p.speed(), p.turn_rate(), p.dt, p.now);
         p.mover_seen = self.seen();
         p.mover_seen_at = self.rated_speed();
+        self.sighted_from = (p.sensors.sonar, p.pose);
     }
     fn report(&self, out: &mut Vec<(&'static str, String)>) {
         out.push(("periods yielded", self.yields.to_string()));
+    }
+    /// Each echo seen closing in: on its sonar's axis at its reading, and where its closing
+    /// rate puts it a second on (no nearer than the sonar).
+    fn beliefs(&self, b: &mut Beliefs) {
+        let (sonar, pose) = &self.sighted_from;
+        for (i, closing) in self.closing.iter().enumerate() {
+            let Some(rate) = closing else { continue };
+            let axis = Point::new(1.0, 0.0).rotated(ANGLES_DEG[i].to_radians());
+            let at = |d: f64| pose.to_odom(axis * (RING_RADIUS + d.max(0.0)));
+            b.movers.push((at(sonar[i]), at(sonar[i] - rate * 1.0)));
+        }
     }
 }
 

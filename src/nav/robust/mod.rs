@@ -291,7 +291,12 @@ pub struct RobustNavigator {
     echoes_may_miss: bool,
     /// Whether they may not hear flat walls met at a glancing angle, by their datasheet.
     walls_unheard: bool,
+    /// When the echo map was last published as a belief, s.
+    map_published_at: f64,
 }
+
+/// How often the echo map is published as a belief, s.
+const MAP_BELIEF_EVERY: f64 = 1.0;
 
 /// Share of a free reading's evidence that a settled wall of the echo map loses when the sonars
 /// may not hear walls (a quarter: a wall heard four times outlasts sixteen readings past it).
@@ -321,6 +326,7 @@ impl RobustNavigator {
             strategies: strategies(&config, &Datasheet::default()),
             echoes_may_miss: false,
             walls_unheard: false,
+            map_published_at: f64::NEG_INFINITY,
             config,
         })
     }
@@ -393,30 +399,46 @@ impl Driver for RobustNavigator {
         }
         let inputs = Inputs { target_bearing: p.bearing, ..raw_inputs(&p.sensors) };
         let accel = self.controller.infer_explained(&inputs, &mut self.strengths);
-        let proposed = self.strategies.iter_mut().find_map(|s| s.propose(&mut p));
-        let mut command = proposed.unwrap_or_else(|| {
-            self.config.wheel_model.command(
+        // Who drives: the first proposer, else the paper's rules; a take-over replaces both.
+        let proposed = self.strategies.iter_mut().find_map(|s| Some((s.name(), s.propose(&mut p)?)));
+        let (mut doing, mut command) = proposed.unwrap_or_else(|| {
+            let command = self.config.wheel_model.command(
                 accel,
                 *ctx.command,
                 p.sensors.odometry,
                 dt,
                 self.config.min_wheel_speed,
-            )
+            );
+            ("rules", command)
         });
         for s in &mut self.strategies {
             command = s.constrain(&mut p, command);
         }
-        if let Some(taken) = self.strategies.iter_mut().find_map(|s| s.take_over(&mut p, command)) {
-            command = taken;
+        if let Some(taken) =
+            self.strategies.iter_mut().find_map(|s| Some((s.name(), s.take_over(&mut p, command)?)))
+        {
+            (doing, command) = taken;
         }
         *ctx.command = command;
+        let (giving_way, escape) = (p.giving_way, p.escape);
 
         let t = &mut *ctx.telemetry;
         publish_io(t, &inputs, &accel);
-        t.set(&channels::TARGET_BEARING_SENSED, p.sensors.target.bearing);
-        t.set_mode(&channels::YIELDING, p.giving_way);
-        t.set_mode(&channels::ESCAPE, Escaping::of(p.escape));
+        t.set(&channels::TARGET_BEARING_SENSED, sensors.target.bearing);
+        t.set_mode(&channels::YIELDING, giving_way);
+        t.set_mode(&channels::ESCAPE, Escaping::of(escape));
         t.set_array(&channels::RULE_STRENGTHS, &self.strengths);
+        if let Some(b) = t.beliefs_mut() {
+            b.pose = Some((pose.position, pose.heading));
+            b.target = Some(target);
+            b.doing = doing;
+            // The map once a second: it changes slowly and is the largest belief.
+            if now >= self.map_published_at + MAP_BELIEF_EVERY {
+                self.map_published_at = now;
+                b.map = Some((self.map.config().cell, self.map.obstacles().collect()));
+            }
+            self.strategies.iter().for_each(|s| s.beliefs(b));
+        }
     }
 }
 

@@ -25,6 +25,7 @@ use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
 use crate::nav::memory::StateMemory;
 use crate::robot::{Sensors, WheelCommand};
+use crate::telemetry::Beliefs;
 
 /// One part of the robust navigator: what it senses, believes, proposes, constrains and takes
 /// over, each with an empty default. It keeps its own state between periods.
@@ -49,6 +50,8 @@ pub trait Strategy: Send {
     }
     /// Lines for a run's summary.
     fn report(&self, _out: &mut Vec<(&'static str, String)>) {}
+    /// What it believes this period, for a viewer (asked only when a plugin wants beliefs).
+    fn beliefs(&self, _beliefs: &mut Beliefs) {}
 }
 
 /// What the strategies of one period share: the readings, the beliefs about the robot and its

@@ -26,6 +26,7 @@ use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
 use crate::robot::ROBOT_RADIUS;
+use crate::telemetry::Beliefs;
 
 /// Settings of the route strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -96,6 +97,8 @@ pub struct Route {
     pub failures: u64,
     /// Plans that took the narrow way.
     pub narrow: u64,
+    /// The point steered for this period.
+    goal: Option<Point>,
 }
 
 impl Route {
@@ -257,6 +260,7 @@ impl Strategy for Route {
     fn perceive(&mut self, p: &mut Period<'_>) {
         let (pose, target, now) = (p.pose, p.target, p.now);
         p.route_goal = self.subgoal(p.map_mut(), pose, target, now);
+        self.goal = p.route_goal;
         if let Some(goal) = p.route_goal {
             p.bearing = pose.bearing_to(goal);
         }
@@ -266,6 +270,10 @@ impl Strategy for Route {
             "route plans",
             format!("{} ({} without a way, {} narrow)", self.plans, self.failures, self.narrow),
         ));
+    }
+    fn beliefs(&self, b: &mut Beliefs) {
+        b.route.extend_from_slice(&self.path);
+        b.subgoal = self.goal;
     }
 }
 
