@@ -466,13 +466,14 @@ fn the_graze_arc_backs_only_into_space_known_free() {
 
 #[test]
 fn the_narrow_way_takes_the_robot_through_a_gap_the_usual_plan_closes() {
-    // World 30 of the clutter generator at seed 1 (the tuned suite; static): its widest way leaves
-    // 11 cm a side, but the route inflating the echo cells by the robot's radius closes it on the
-    // map, and the robot circled through the unknown space round the field until the time limit
-    // (ending behind its start after 300 s). The narrow plan takes the way through (3 of its
-    // 217 plans). Measured on the simulated robot: reached in 120 s, nothing touched; with the
-    // narrow plan off, not reached in the same time.
-    let world = generate::generate(&Kind::default_named("clutter").unwrap(), 1, 30).unwrap();
+    // World 49 of the clutter generator at seed 1 (the tuned suite; static): the route
+    // inflating the echo cells by the robot's radius closes its way on the map, and without the
+    // narrow plan the robot circles through the unknown space round the field until the time
+    // limit (6.0 m from the target after 300 s). The narrow plan takes the way through (114 of
+    // its 354 plans): reached in 141 s, nothing touched. (World 30, this test's world up to
+    // 0.16.0, is reached without the narrow plan since the approach ignores still walls: its
+    // false retreats had kept the robot from the gap.)
+    let world = generate::generate(&Kind::default_named("clutter").unwrap(), 1, 49).unwrap();
     let config = SimConfig { time_limit: Some(300.0), ..SimConfig::default() };
     let (o, path, target) = drive_configured(Choice::named("robust"), &world, config.clone());
     assert!(o.reached && o.time_s < 200.0, "{}", o.summary());
@@ -566,4 +567,39 @@ fn the_dropout_bridge_is_inert_with_exact_sensors() {
     let without = Choice { without: vec!["dropout".into()], ..Choice::named("robust") };
     let (_, b, _) = drive_with(without, &w);
     assert!(same_path(&a, &b));
+}
+
+/// Periods in which the robust navigator gave way (yield, retreat, graze) in `world`, exact
+/// sensors, and the outcome.
+fn periods_giving_way(world: &World) -> (Outcome, [u32; 3]) {
+    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
+    let mut counts = [0; 3];
+    while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
+        if sim.step_count().is_multiple_of(sim.steps_per_control()) {
+            match sim.telemetry().mode(&channels::YIELDING) {
+                Some(GivingWay::Yield) => counts[0] += 1,
+                Some(GivingWay::Retreat) => counts[1] += 1,
+                Some(GivingWay::Graze) => counts[2] += 1,
+                _ => {}
+            }
+        }
+    }
+    (sim.outcome().unwrap().clone(), counts)
+}
+
+#[test]
+fn with_exact_sensors_no_still_wall_is_taken_for_a_mover() {
+    // An approach counts only where the echo lies in space the sonars saw free lately, which a
+    // still obstacle's never does. Before, a side cone's edge sweeping along a wall met obliquely
+    // read as a closing mover: in office 0 of the office suite (seed 1, no movers) the robot
+    // yielded 893 periods and retreated 23 times, reaching the target after 273 s; now 132 s,
+    // neither. The graze arc is a trigger of its own (a reading under 0.12 m falling while the
+    // robot stands) and still fires on still walls: 3 arcs there, 1 in complex_static.
+    let office = generate::generate(&Kind::default_named("office").unwrap(), 1, 0).unwrap();
+    for w in [office, world("complex_static"), world("u_trap")] {
+        let (o, [yielded, retreated, _grazed]) = periods_giving_way(&w);
+        assert!(o.reached && o.collisions == 0, "{}: {}", w.name, o.summary());
+        assert_eq!((yielded, retreated), (0, 0), "{}: periods yielding, retreating", w.name);
+    }
 }

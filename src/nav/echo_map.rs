@@ -64,6 +64,8 @@ pub struct EchoMap {
     evidence: Vec<f32>,
     /// When each cell last got evidence, s.
     stamp: Vec<f32>,
+    /// When each cell was last shown free, s.
+    freed: Vec<f32>,
     /// Cells that ever held an echo (the only ones that can be occupied), for planning.
     touched: Vec<usize>,
     /// Whether each cell is in `touched`.
@@ -89,6 +91,7 @@ impl EchoMap {
             n,
             evidence: vec![0.0; n * n],
             stamp: vec![f32::NEG_INFINITY; n * n],
+            freed: vec![f32::NEG_INFINITY; n * n],
             touched: Vec::new(),
             listed: vec![false; n * n],
             now: 0.0,
@@ -153,6 +156,9 @@ impl EchoMap {
         }
         self.evidence[k] = e;
         self.stamp[k] = self.now as f32;
+        if delta < 0.0 {
+            self.freed[k] = self.now as f32;
+        }
     }
 
     /// Whether the map holds an obstacle at `p`.
@@ -164,6 +170,30 @@ impl EchoMap {
     /// for one, not yet forgotten); unknown cells are not.
     pub fn seen_free(&self, p: Point) -> bool {
         self.index(p).is_some_and(|k| self.current(k) < 0.0)
+    }
+
+    /// Whether an echo of sensor `i` at `range` m, taken at `pose`, lies where the sonars saw
+    /// free space at or after `since` (s) at every point of its arc and a cell beyond (the cone's
+    /// whole width, 5 rays): something moved in. A still obstacle's echo cannot: wherever along
+    /// the arc it lies, its surface and the space behind it were never seen free (a cone that
+    /// saw through them would have read the obstacle instead). Both are asked because cells
+    /// are coarse: a cell straddling a wall met obliquely can be carved from in front, and a
+    /// cell beyond a wall's end or a cylinder's flank is free space. `unseen_behind`: a
+    /// point behind the robot's flanks (robot-frame bearing beyond ±90°) of which the map has
+    /// no evidence counts as free too: no cone looks there while the robot drives forward, so
+    /// a mover from behind is first heard there, where a still obstacle comes into a cone only
+    /// if the robot backs or turns. Ask before this sweep is taken into the map (the sweep's
+    /// own echo marks the arc).
+    pub fn moved_in(&self, pose: OdomPose, i: usize, range: f64, since: f64, unseen_behind: bool) -> bool {
+        let half = (CONE_DEG / 2.0).to_radians();
+        let mount = sonar::mount(i);
+        let beyond = [range, range + self.config.cell];
+        [-1.0, -0.5, 0.0, 0.5, 1.0].iter().flat_map(|&f| beyond.map(|r| (f, r))).all(|(f, r)| {
+            let local = mount + Point::from_angle(sonar::axis(i) + f * half) * r;
+            let Some(k) = self.index(pose.to_odom(local)) else { return false };
+            let unknown = self.now - self.stamp[k] as f64 > self.config.forget_after;
+            self.freed[k] as f64 >= since || (unseen_behind && unknown && local.x < 0.0)
+        })
     }
 
     /// Whether an obstacle of the map lies within `r` m of `p`.
@@ -410,6 +440,85 @@ mod tests {
         let mut s = [MAX_RANGE; COUNT];
         s[4] = front;
         s
+    }
+
+    /// Sensor `i`'s reading at `pose` of the wall from `a` to `b`: the nearest of 41 rays across
+    /// its cone (exact sensors).
+    fn reading(pose: OdomPose, i: usize, a: Point, b: Point) -> f64 {
+        let o = pose.to_odom(sonar::mount(i));
+        let half = (CONE_DEG / 2.0).to_radians();
+        let e = b - a;
+        (0..=40)
+            .filter_map(|k| {
+                let dir = Point::from_angle(pose.heading + sonar::axis(i) + half * (k as f64 / 20.0 - 1.0));
+                let den = dir.x * e.y - dir.y * e.x;
+                let w = a - o;
+                let (t, s) = ((w.x * e.y - w.y * e.x) / den, (w.x * dir.y - w.y * dir.x) / den);
+                (den.abs() > 1e-12 && t > 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
+            })
+            .fold(MAX_RANGE, f64::min)
+    }
+
+    #[test]
+    fn a_still_walls_echo_never_moved_in_though_a_cone_edge_sweeping_along_it_reads_as_closing() {
+        // Driving at 0.12 m/s towards a wall met at 55° (its normal 35° to the left): the left
+        // sonar's nearest ray is its cone's front edge, whose reading falls at 0.116 m/s where
+        // the robot's own motion explains 0.021 along the sonar's axis: the approach test alone
+        // takes the wall for a mover (the office false alarms).
+        let n = Point::from_angle(35f64.to_radians());
+        let t = Point::new(-n.y, n.x);
+        let (a, b) = (n * 0.6 - t * 3.0, n * 0.6 + t * 3.0);
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        let mut approach = crate::nav::robust::approach::Approach::new(Default::default());
+        let mut fooled = false;
+        for k in 0..45 {
+            let (now, pose) =
+                (0.1 * k as f64, OdomPose { position: Point::new(0.012 * k as f64, 0.0), heading: 0.0 });
+            let s: [f64; COUNT] = std::array::from_fn(|i| reading(pose, i, a, b));
+            for (i, &d) in s.iter().enumerate() {
+                assert!(
+                    d >= MAX_RANGE || !m.moved_in(pose, i, d, now - 3.0, true),
+                    "period {k}, sonar {i} at {d}"
+                );
+            }
+            fooled |= approach.update(&s, 0.12, 0.0, 0.1, now);
+            m.update(pose, &s, now);
+        }
+        assert!(fooled, "the closing rate alone yields to the wall");
+    }
+
+    #[test]
+    fn an_echo_closing_in_through_space_seen_free_moved_in() {
+        // The robot stands; something comes at it head-on at 0.1 m/s from 1.5 m.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        let pose = OdomPose::default();
+        let mut first = None;
+        for k in 0..100 {
+            let now = 0.1 * k as f64;
+            let d = 1.5 - 0.01 * k as f64;
+            let moved = m.moved_in(pose, 4, d, now - 3.0, false);
+            if moved && first.is_none() {
+                first = Some(k);
+            }
+            assert!(first.is_none() || moved, "period {k}: once in seen free space, it stays so");
+            m.update(pose, &sweep(d), now);
+        }
+        // A cell beyond its echo was seen free once the echo has come a cell and the band its
+        // earlier echoes marked (0.75 cell) nearer: after about a second.
+        let first = first.expect("seen moving in");
+        assert!((5..=12).contains(&first), "first at period {first}");
+        // Stopped at 0.5 m, it is what moved in until the space behind it was seen free 3 s
+        // before, and then no longer.
+        let mut was = true;
+        for k in 100..140 {
+            let now = 0.1 * k as f64;
+            let moved = m.moved_in(pose, 4, 0.5, now - 3.0, false);
+            assert!(!moved || was, "period {k}: moved in again");
+            assert!(moved || k > 100, "period {k}: it has just come in");
+            was = moved;
+            m.update(pose, &sweep(0.5), now);
+        }
+        assert!(!was, "standing 4 s, it no longer moved in");
     }
 
     #[test]

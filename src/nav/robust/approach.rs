@@ -44,6 +44,10 @@ pub struct ApproachConfig {
     /// Readings the closing rate is fitted over; `None`: as many as the sonar's stated range
     /// noise needs (see the module's notes; 2 for exact sensors).
     pub window: Option<usize>,
+    /// An echo counts only where its whole arc lies in space the sonars saw free within this
+    /// many seconds ([`EchoMap::moved_in`](crate::nav::echo_map::EchoMap::moved_in)): a still
+    /// obstacle's echo never does, however a cone's edge sweeps along it; `None`: every echo.
+    pub moved_in_within: Option<f64>,
 }
 
 impl Default for ApproachConfig {
@@ -56,6 +60,7 @@ impl Default for ApproachConfig {
             periods: 3,
             max_closing: 0.35,
             window: None,
+            moved_in_within: Some(3.0),
         }
     }
 }
@@ -177,6 +182,20 @@ impl Approach {
     /// Takes the period's readings and the robot's speed and turn rate; returns whether the
     /// robot should yield now.
     pub fn update(&mut self, sonar: &[f64; COUNT], speed: f64, turn_rate: f64, dt: f64, now: f64) -> bool {
+        self.update_moved(sonar, &[true; COUNT], speed, turn_rate, dt, now)
+    }
+
+    /// [`Approach::update`], where only the echoes marked in `moved_in` can be movers (their
+    /// arcs lie in space seen free: see [`ApproachConfig::moved_in_within`]).
+    pub fn update_moved(
+        &mut self,
+        sonar: &[f64; COUNT],
+        moved_in: &[bool; COUNT],
+        speed: f64,
+        turn_rate: f64,
+        dt: f64,
+        now: f64,
+    ) -> bool {
         let comparable = turn_rate.abs() <= self.config.max_turn_rate && dt > 0.0;
         // The speed now, unless a fitted window says otherwise.
         self.rated_speed = speed.abs();
@@ -200,11 +219,12 @@ impl Approach {
         self.seen = false;
         for (i, a) in ANGLES_DEG.iter().enumerate() {
             let closing = rates[i].map(|rate| (-speed * a.to_radians().cos() - rate, rate));
-            let closes = closing.is_some_and(|(closing, rate)| {
-                (self.config.min_closing..=self.config.max_closing).contains(&closing)
-                    && -rate > 0.0
-                    && sonar[i] / -rate < self.config.horizon
-            });
+            let closes = moved_in[i]
+                && closing.is_some_and(|(closing, rate)| {
+                    (self.config.min_closing..=self.config.max_closing).contains(&closing)
+                        && -rate > 0.0
+                        && sonar[i] / -rate < self.config.horizon
+                });
             self.closing_for[i] = if closes { self.closing_for[i] + 1 } else { 0 };
             self.closing[i] = None;
             if self.closing_for[i] >= self.config.periods {
@@ -236,7 +256,8 @@ impl Strategy for Approach {
         "approach"
     }
     fn perceive(&mut self, p: &mut Period<'_>) {
-        p.approaching = self.update(&p.sensors.sonar, p.speed(), p.turn_rate(), p.dt, p.now);
+        p.approaching =
+            self.update_moved(&p.sensors.sonar, &p.moved_in, p.speed(), p.turn_rate(), p.dt, p.now);
         p.mover_seen = self.seen();
         p.mover_seen_at = self.rated_speed();
         self.sighted_from = (p.sensors.sonar, p.pose);
@@ -396,6 +417,36 @@ mod tests {
         let mut a = Approach::new(ApproachConfig::default());
         a.update(&[1.0; COUNT], 0.0, 1.0, 0.1, 0.0);
         assert!(!a.update(&[0.9; COUNT], 0.0, 1.0, 0.1, 0.1));
+    }
+
+    #[test]
+    fn only_an_echo_that_moved_in_is_taken_for_a_mover() {
+        // The same closing echo on the right, 0.02 m a period: yielded to only while its sonar's
+        // echo lies in space seen free (the echo map's `moved_in`); a sonar whose echo did not
+        // may close as fast as it likes.
+        let run = |moved: [bool; COUNT]| {
+            let mut a = Approach::new(ApproachConfig::default());
+            let mut s = [MAX_RANGE; COUNT];
+            (0..=3).any(|k| {
+                s[1] = 0.6 - 0.02 * k as f64;
+                a.update_moved(&s, &moved, 0.0, 0.0, 0.1, 0.1 * k as f64)
+            })
+        };
+        assert!(run([true; COUNT]));
+        assert!(!run([false; COUNT]));
+        let mut only_the_right = [false; COUNT];
+        only_the_right[1] = true;
+        assert!(run(only_the_right));
+        // One period of the three not moved in resets the count.
+        let mut a = Approach::new(ApproachConfig::default());
+        let mut s = [MAX_RANGE; COUNT];
+        let yielded: Vec<bool> = (0..=5)
+            .map(|k| {
+                s[1] = 0.6 - 0.02 * k as f64;
+                a.update_moved(&s, &[k != 2; COUNT], 0.0, 0.0, 0.1, 0.1 * k as f64)
+            })
+            .collect();
+        assert_eq!(yielded, [false, false, false, false, false, true]);
     }
 
     #[test]

@@ -52,6 +52,7 @@ use super::navigator::{publish_io, raw_inputs};
 use super::wheel_model::WheelSpeedModel;
 use crate::fuzzy::{Controller, Inputs};
 use crate::geometry::Point;
+use crate::robot::sonar::{COUNT, MAX_RANGE};
 use crate::robot::{Datasheet, Driver, MAX_WHEEL_SPEED, RobotContext};
 use crate::telemetry::Mode;
 
@@ -389,11 +390,22 @@ impl Driver for RobustNavigator {
                 self.map.walls_may_go_unheard(UNHEARD_WALL_MISS_SHARE);
             }
         }
+        // Which echoes lie where the sonars saw free space lately, asked before this sweep
+        // marks its own arcs.
+        let forward = sensors.odometry.speed() >= 0.0 && sensors.odometry.turn_rate().abs() <= 0.1;
+        let moved_in = match self.config.approach.and_then(|a| a.moved_in_within) {
+            Some(within) => std::array::from_fn(|i| {
+                let d = sensors.sonar[i];
+                d < MAX_RANGE && self.map.moved_in(pose, i, d, now - within, forward)
+            }),
+            None => [true; COUNT],
+        };
         self.map.update(pose, &sensors.sonar, now);
         // The strip ahead, for the stall and the guard: the guard's margins, its defaults when it is off.
         let strip = self.config.guard.unwrap_or_default();
         let mut p = Period::new(sensors, pose, target, now, dt, &mut self.map, &mut self.trail, strip);
         p.echoes_may_miss = self.echoes_may_miss;
+        p.moved_in = moved_in;
         for s in &mut self.strategies {
             s.perceive(&mut p);
         }

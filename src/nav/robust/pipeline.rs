@@ -84,6 +84,9 @@ pub struct Period<'a> {
     pub escape: Escape,
     /// How the robot gives way this period.
     pub giving_way: GivingWay,
+    /// Per sonar, whether its echo lies where the sonars saw free space lately (something moved
+    /// in: [`EchoMap::moved_in`]); every one when `approach` does not ask.
+    pub moved_in: [bool; crate::robot::sonar::COUNT],
     /// Whether the sonars may miss an echo (missed or specular, by their datasheet): then one
     /// sweep showing a cell free does not outweigh the map's settled evidence near the robot.
     pub echoes_may_miss: bool,
@@ -120,6 +123,7 @@ impl<'a> Period<'a> {
             approaching: false,
             escape: Escape::None,
             giving_way: GivingWay::None,
+            moved_in: [true; crate::robot::sonar::COUNT],
             echoes_may_miss: false,
             strip,
             clearance: None,
