@@ -232,20 +232,18 @@ impl Encoder {
             index(b, rows()),
             rerun::LineStrips2D::update_fields().with_strips(strips).columns(with_way)?,
         )?;
-        self.rec.send_columns(
-            at("subgoal"),
-            index(b, rows()),
-            rerun::Points2D::update_fields()
-                .with_positions(r.subgoals.clone())
-                .columns(r.subgoal_len.iter().copied())?,
-        )?;
-        self.rec.send_columns(
-            at("target"),
-            index(b, rows()),
-            rerun::Points2D::update_fields()
-                .with_positions(r.targets.clone())
-                .columns(r.target_len.iter().copied())?,
-        )?;
+        // At most one point per row: the subgoal and the believed target.
+        for (part, points, lengths) in
+            [("subgoal", &r.subgoals, &r.subgoal_len), ("target", &r.targets, &r.target_len)]
+        {
+            self.rec.send_columns(
+                at(part),
+                index(b, rows()),
+                rerun::Points2D::update_fields()
+                    .with_positions(points.clone())
+                    .columns(lengths.iter().copied())?,
+            )?;
+        }
         self.rec.send_columns(
             at("movers"),
             index(b, rows()),
