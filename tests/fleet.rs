@@ -190,9 +190,10 @@ struct Fixture {
 
 #[test]
 fn one_robot_worlds_run_as_before_robots_could_be_several() {
-    // `nfnav run WORLD --controller C --json` of version 0.13.0, the last with one robot only, on
-    // a world of every kind of suite (shipped files and generated ones), with `paper` and `robust`.
-    let text = std::fs::read_to_string(support::repo("tests/fixtures/one_robot_0.13.jsonl")).unwrap();
+    // `nfnav run WORLD --controller C --json` on a world of every kind of suite (shipped files
+    // and generated ones): `paper`'s of version 0.13.0, the last with one robot only; `robust`'s
+    // of 0.17.0, whose approach changed what it does (0.13.0–0.16.0 ran as 0.13.0 did).
+    let text = std::fs::read_to_string(support::repo("tests/fixtures/one_robot.jsonl")).unwrap();
     let mut checked = 0;
     for line in text.lines() {
         let f: Fixture = serde_json::from_str(line).unwrap();

@@ -79,8 +79,9 @@ fn the_controllers_build_without_the_simulator() {
 /// (never one on its own line or above), so there is no cycle between folders and no arrow
 /// upwards. `prelude` and the binary's `cli` stand above everything.
 const LAYERS: &[&[&str]] = &[
-    &["ron_file", "telemetry"],
+    &["ron_file"],
     &["geometry"],
+    &["telemetry"],
     &["fuzzy", "robot"],
     &["learn", "world"],
     &["planner"],
