@@ -392,12 +392,16 @@ impl Driver for RobustNavigator {
         }
         // Which echoes lie where the sonars saw free space lately, asked before this sweep
         // marks its own arcs.
-        let forward = sensors.odometry.speed() >= 0.0 && sensors.odometry.turn_rate().abs() <= 0.1;
-        let moved_in = match self.config.approach.and_then(|a| a.moved_in_within) {
-            Some(within) => std::array::from_fn(|i| {
-                let d = sensors.sonar[i];
-                d < MAX_RANGE && self.map.moved_in(pose, i, d, now - within, forward)
-            }),
+        let moved_in = match self.config.approach.and_then(|a| Some((a.moved_in_within?, a.max_turn_rate))) {
+            Some((within, max_turn_rate)) => {
+                // Driving forward, turning no faster than the approach compares readings at.
+                let odometry = &sensors.odometry;
+                let forward = odometry.speed() >= 0.0 && odometry.turn_rate().abs() <= max_turn_rate;
+                std::array::from_fn(|i| {
+                    let d = sensors.sonar[i];
+                    d < MAX_RANGE && self.map.moved_in(pose, i, d, now - within, forward)
+                })
+            }
             None => [true; COUNT],
         };
         self.map.update(pose, &sensors.sonar, now);
