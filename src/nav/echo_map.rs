@@ -141,8 +141,13 @@ impl EchoMap {
         )
     }
 
+    /// Whether cell `k` holds no evidence: none ever, or none for `forget_after`.
+    fn forgotten(&self, k: usize) -> bool {
+        self.now - self.stamp[k] as f64 > self.config.forget_after
+    }
+
     fn current(&self, k: usize) -> f32 {
-        if self.now - self.stamp[k] as f64 > self.config.forget_after { 0.0 } else { self.evidence[k] }
+        if self.forgotten(k) { 0.0 } else { self.evidence[k] }
     }
 
     fn add(&mut self, k: usize, delta: f32) {
@@ -191,8 +196,7 @@ impl EchoMap {
         [-1.0, -0.5, 0.0, 0.5, 1.0].iter().flat_map(|&f| beyond.map(|r| (f, r))).all(|(f, r)| {
             let local = mount + Point::from_angle(sonar::axis(i) + f * half) * r;
             let Some(k) = self.index(pose.to_odom(local)) else { return false };
-            let unknown = self.now - self.stamp[k] as f64 > self.config.forget_after;
-            self.freed[k] as f64 >= since || (unseen_behind && unknown && local.x < 0.0)
+            self.freed[k] as f64 >= since || (unseen_behind && self.forgotten(k) && local.x < 0.0)
         })
     }
 

@@ -19,10 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use super::GivingWay;
 use super::pipeline::{Period, Strategy};
-use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
 use crate::robot::WheelCommand;
-use crate::robot::sonar::{ANGLES_DEG, COUNT, MAX_RANGE, RING_RADIUS};
+use crate::robot::sonar::{self, ANGLES_DEG, COUNT, MAX_RANGE};
 use crate::telemetry::Beliefs;
 
 /// Settings of the approach strategy.
@@ -268,12 +267,11 @@ impl Strategy for Approach {
     /// Each echo seen closing in: on its sonar's axis at its reading, and where its closing
     /// rate puts it a second on (no nearer than the sonar).
     fn beliefs(&self, b: &mut Beliefs) {
-        let (sonar, pose) = &self.sighted_from;
+        let (readings, pose) = &self.sighted_from;
         for (i, closing) in self.closing.iter().enumerate() {
             let Some(rate) = closing else { continue };
-            let axis = Point::new(1.0, 0.0).rotated(ANGLES_DEG[i].to_radians());
-            let at = |d: f64| pose.to_odom(axis * (RING_RADIUS + d.max(0.0)));
-            b.movers.push((at(sonar[i]), at(sonar[i] - rate * 1.0)));
+            let at = |d: f64| pose.to_odom(sonar::echo(i, d.max(0.0)));
+            b.movers.push((at(readings[i]), at(readings[i] - rate)));
         }
     }
 }
