@@ -63,6 +63,16 @@ pub struct Beliefs {
 }
 
 impl Beliefs {
+    /// Whether nothing was published (a navigator that keeps no beliefs).
+    pub fn is_empty(&self) -> bool {
+        self.pose.is_none()
+            && self.target.is_none()
+            && self.map.is_none()
+            && self.route.is_empty()
+            && self.subgoal.is_none()
+            && self.movers.is_empty()
+    }
+
     fn clear(&mut self) {
         self.pose = None;
         self.target = None;

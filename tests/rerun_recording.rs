@@ -226,8 +226,18 @@ impl Plugin for BeliefLog {
 
 /// The robust navigator in `world` for `seconds`, with `extra` plugins after it: its path.
 fn robust_run(world: &neurofuzzy_nav::world::World, seconds: f64, extra: &mut dyn Plugin) -> Vec<[u64; 2]> {
+    run_with("robust", world, seconds, extra)
+}
+
+/// Runs the named controller for `seconds` with `extra` attached; the path's bits, step by step.
+fn run_with(
+    controller: &str,
+    world: &neurofuzzy_nav::world::World,
+    seconds: f64,
+    extra: &mut dyn Plugin,
+) -> Vec<[u64; 2]> {
     use neurofuzzy_nav::controllers::{self, Choice};
-    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    let mut driver = controllers::build(&Choice::named(controller)).unwrap();
     let mut sim =
         Simulation::new(world, SimConfig { time_limit: Some(seconds), ..SimConfig::default() }).unwrap();
     let mut path = Vec::new();
@@ -319,13 +329,13 @@ fn the_robust_navigators_beliefs_lie_where_the_world_is_and_change_nothing() {
 }
 
 #[test]
-fn a_robust_recording_draws_its_beliefs_under_the_robot_unless_told_not_to() {
+fn beliefs_are_drawn_under_the_robot_for_a_navigator_that_keeps_them_unless_told_not_to() {
     let dir = tempfile::tempdir().unwrap();
     let world = support::world("complex_static");
-    let rows_of = |drawn: bool| {
-        let path = dir.path().join(format!("{drawn}.rrd"));
+    let rows_of = |controller: &str, drawn: bool| {
+        let path = dir.path().join(format!("{controller}_{drawn}.rrd"));
         let mut logger = RerunLogger::new(rerun_log::save_to(&path, "test").unwrap()).with_beliefs(drawn);
-        robust_run(&world, 10.0, &mut logger);
+        run_with(controller, &world, 10.0, &mut logger);
         logger.finish().unwrap();
         let (mut rows, mut statics) = (BTreeMap::<String, usize>::new(), BTreeMap::<String, usize>::new());
         for chunk in chunks(&path) {
@@ -337,12 +347,16 @@ fn a_robust_recording_draws_its_beliefs_under_the_robot_unless_told_not_to() {
         }
         (rows, statics)
     };
-    let (rows, statics) = rows_of(true);
+    let (rows, statics) = rows_of("robust", true);
     for part in ["pose", "target", "route", "subgoal", "movers"] {
         assert_eq!(rows.get(&format!("/world/map/robot/beliefs/{part}")), Some(&100), "{part}: {rows:?}");
     }
     assert_eq!(rows.get("/world/map/robot/beliefs/map"), Some(&10), "once a second");
     assert!(statics.contains_key("/world/map/robot/beliefs"), "the odometry frame's transform");
-    let (rows, statics) = rows_of(false);
+    let (rows, statics) = rows_of("robust", false);
+    assert!(!rows.keys().chain(statics.keys()).any(|e| e.contains("beliefs")), "{rows:?}");
+    // The paper's navigator keeps no beliefs: asked for them, it leaves no trace of any.
+    let (rows, statics) = rows_of("paper", true);
+    assert!(rows.contains_key("/world/map/robot/sonar"), "{rows:?}");
     assert!(!rows.keys().chain(statics.keys()).any(|e| e.contains("beliefs")), "{rows:?}");
 }

@@ -43,8 +43,10 @@ pub(super) struct Batch {
 pub(super) struct BeliefRows {
     /// The batch rows that have beliefs.
     pub rows: Vec<usize>,
+    /// The believed positions, each labelled with what drives the wheels.
     pub poses: Vec<[f32; 2]>,
     pub doing: Vec<&'static str>,
+    pub pose_len: Vec<usize>,
     pub route: Vec<[f32; 2]>,
     pub route_len: Vec<usize>,
     pub targets: Vec<[f32; 2]>,
@@ -63,12 +65,17 @@ fn f32s(p: Point) -> [f32; 2] {
 }
 
 impl BeliefRows {
-    /// Adds batch row `row`'s beliefs.
+    /// Adds batch row `row`'s beliefs, unless nothing was published.
     pub fn push(&mut self, row: usize, b: &Beliefs) {
+        if b.is_empty() {
+            return;
+        }
         self.rows.push(row);
-        let (at, _) = b.pose.unwrap_or_default();
-        self.poses.push(f32s(at));
-        self.doing.push(b.doing);
+        if let Some((at, _)) = b.pose {
+            self.poses.push(f32s(at));
+            self.doing.push(b.doing);
+        }
+        self.pose_len.push(b.pose.is_some() as usize);
         self.route.extend(b.route.iter().map(|&p| f32s(p)));
         self.route_len.push(b.route.len());
         self.targets.extend(b.target.map(f32s));
@@ -133,11 +140,14 @@ mod tests {
             movers: vec![(Point::new(2.0, 2.0), Point::new(1.5, 2.0))],
         };
         rows.push(0, &b);
-        b = Beliefs { doing: "yield", ..Beliefs::default() };
+        b = Beliefs { target: Some(Point::new(6.0, 2.0)), ..Beliefs::default() };
         rows.push(3, &b);
-        assert_eq!(rows.rows, [0, 3]);
-        assert_eq!(rows.doing, ["pursuit", "yield"]);
-        assert_eq!((rows.targets.as_slice(), rows.target_len.as_slice()), (&[[5.0, 2.0]][..], &[1, 0][..]));
+        rows.push(4, &Beliefs::default());
+        assert_eq!(rows.rows, [0, 3], "a period with nothing published is no row");
+        assert_eq!((rows.poses.as_slice(), rows.doing.as_slice()), (&[[1.0, 2.0]][..], &["pursuit"][..]));
+        assert_eq!(rows.pose_len, [1, 0]);
+        assert_eq!(rows.targets, [[5.0, 2.0], [6.0, 2.0]]);
+        assert_eq!(rows.target_len, [1, 1]);
         assert_eq!((rows.route.len(), rows.route_len.as_slice()), (2, &[2, 0][..]));
         assert_eq!((rows.subgoals.as_slice(), rows.subgoal_len.as_slice()), (&[[1.8, 2.0]][..], &[1, 0][..]));
         assert_eq!(rows.movers, [([2.0, 2.0], [-0.5, 0.0])], "an arrow from the echo to where it goes");

@@ -216,7 +216,7 @@ impl Encoder {
             rerun::Points2D::update_fields()
                 .with_positions(r.poses.clone())
                 .with_labels(r.doing.iter().copied())
-                .columns(std::iter::repeat_n(1, r.rows.len()))?,
+                .columns(r.pose_len.iter().copied())?,
         )?;
         let mut strips = Vec::with_capacity(r.rows.len());
         let mut from = 0;

@@ -38,6 +38,11 @@ struct RobotLog {
     paths: RobotPaths,
     batch: Batch,
     full_path: Vec<[f32; 2]>,
+    /// Where the robot started (its odometry frame's origin) and heading (rad).
+    start: (Point, f64),
+    /// Whether its beliefs' frame and looks are logged (at the first beliefs it publishes, so
+    /// a navigator that keeps none leaves no `…/beliefs` entity).
+    belief_looks: bool,
 }
 
 /// The channel to the encoder thread (batches by robot) and the thread itself (which returns its
@@ -182,11 +187,6 @@ impl RerunLogger {
                 &rerun::Points2D::update_fields().with_colors([p.target_color]).with_radii([0.12]),
             )?;
         }
-        if self.beliefs {
-            for i in 0..self.robots.len() {
-                self.log_belief_looks(sim, i)?;
-            }
-        }
         // Movers only translate: each outline is logged once in its own frame, and each period
         // only moves that frame.
         for (i, m) in world.movers.iter().enumerate() {
@@ -209,12 +209,11 @@ impl RerunLogger {
 
     /// Where robot `i`'s beliefs are drawn (its odometry frame: the start pose, facing +x) and
     /// how they look, once.
-    fn log_belief_looks(&self, sim: &Simulation, i: usize) -> Result<(), RerunError> {
+    fn log_belief_looks(&self, i: usize) -> Result<(), RerunError> {
         let at = |p: &str| self.path(&format!("{}/beliefs{p}", self.robots[i].paths.robot));
-        let start = sim.robot_of(i);
-        let turn =
-            rerun::RotationAxisAngle::new([0.0, 0.0, 1.0], rerun::Angle::from_radians(start.heading as f32));
-        let origin = [start.position.x as f32, start.position.y as f32, 0.0];
+        let (position, heading) = self.robots[i].start;
+        let turn = rerun::RotationAxisAngle::new([0.0, 0.0, 1.0], rerun::Angle::from_radians(heading as f32));
+        let origin = [position.x as f32, position.y as f32, 0.0];
         self.rec.log_static(at(""), &rerun::Transform3D::from_translation_rotation(origin, turn))?;
         let (belief, way) = (Color::from_rgb(200, 0, 160), Color::from_rgb(0, 150, 140));
         self.rec.log_static(
@@ -274,11 +273,17 @@ impl RerunLogger {
             b.push_series(channel, t, v);
         }
         b.push_strengths(ctx.telemetry.array(&RULE_STRENGTHS));
-        if let Some(beliefs) = ctx.telemetry.beliefs() {
+        let mut first_beliefs = false;
+        if let Some(beliefs) = ctx.telemetry.beliefs().filter(|b| !b.is_empty()) {
             b.beliefs.push(b.times.len() - 1, beliefs);
+            first_beliefs = !std::mem::replace(&mut log.belief_looks, true);
         }
         log.full_path.push(xy(robot.position));
-        if b.len() >= FLUSH_EVERY {
+        if first_beliefs {
+            let r = self.log_belief_looks(i);
+            self.keep(r);
+        }
+        if self.robots[i].batch.len() >= FLUSH_EVERY {
             self.hand_over(i);
         }
     }
@@ -292,6 +297,8 @@ impl Plugin for RerunLogger {
                 paths: RobotPaths::of(i, count, sim.robot_name(i)),
                 batch: Batch::default(),
                 full_path: Vec::new(),
+                start: (sim.robot_of(i).position, sim.robot_of(i).heading),
+                belief_looks: false,
             })
             .collect();
         let r = self.log_static_world(sim);
