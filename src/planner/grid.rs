@@ -126,6 +126,57 @@ impl OccupancyGrid {
         true
     }
 
+    /// [`OccupancyGrid::line_of_sight`] against `walls` (this grid's cells in a blocked border),
+    /// the same answer for every segment: a traversal stops at the first blocked cell, so it
+    /// meets the border before it could leave the grid, and no step needs the bounds test that
+    /// was a sixth of the search's instructions. The corner case (rare) asks the grid itself,
+    /// where outside counts as free, as the plain traversal does.
+    fn line_of_sight_in(&self, walls: &Walls, a: Point, b: Point) -> bool {
+        let Traversal { i, j, ie, je, si, sj, mut t_max_x, mut t_max_y, t_dx, t_dy, limit } =
+            Traversal::new(self, a, b);
+        let (nx, ny) = (self.nx as i64, self.ny as i64);
+        let inside = |i: i64, j: i64| i >= 0 && j >= 0 && i < nx && j < ny;
+        if !inside(i, j) {
+            return false;
+        }
+        let w = walls.nxp as i64;
+        let mut k = (j + 1) * w + i + 1;
+        // An end off the grid is never reached (the border stops the traversal first); its
+        // index could alias a cell on the grid.
+        let end = if inside(ie, je) { (je + 1) * w + ie + 1 } else { -1 };
+        // (An exclusive range: the inclusive one's end test cost more than a step's own work.)
+        for _ in 0..limit + 1 {
+            if walls.cells[k as usize] {
+                return false;
+            }
+            if k == end {
+                return true;
+            }
+            let d = t_max_x - t_max_y;
+            // `|d| < 1e-12` is the corner case, as in the plain traversal; a step along a row
+            // (the commonest) takes one comparison.
+            if d <= -1e-12 {
+                k += si;
+                t_max_x += t_dx;
+            } else if d < 1e-12 {
+                let (i, j) = (k % w - 1, k / w - 1);
+                if (inside(i + si, j) && self.blocked[(j * nx + i + si) as usize])
+                    || (inside(i, j + sj) && self.blocked[((j + sj) * nx + i) as usize])
+                {
+                    return false;
+                }
+                k += si + sj * w;
+                t_max_x += t_dx;
+                t_max_y += t_dy;
+            } else {
+                // d ≥ 1e-12, or NaN (both infinite): a step to the next row, as in the plain traversal.
+                k += sj * w;
+                t_max_y += t_dy;
+            }
+        }
+        true
+    }
+
     /// Lazy Theta* from `start` (any point) to the first cell whose centre lies in the disc of
     /// `radius` around `target`. A target off the grid is searched for through the grid's edge:
     /// the way ends at the edge cell whose way plus the straight line from it to the disc is
@@ -151,6 +202,7 @@ impl OccupancyGrid {
         // The robot's start is valid (clear of obstacles by its radius); its cell's centre may
         // still be a little too close. The start itself is where the path begins.
         let was_blocked = std::mem::replace(&mut self.blocked[start_cell], false);
+        scratch.walls.fill(self);
         let plan = self.lazy_theta(scratch, start_cell, start, target, radius);
         self.blocked[start_cell] = was_blocked;
         plan
@@ -191,7 +243,7 @@ impl OccupancyGrid {
             let around = self.neighbours(c);
             // Lazy Theta*: the parent was assumed visible; if not, take the best closed
             // neighbour instead.
-            if !self.line_of_sight(pos(s.parent(c)), here) {
+            if !self.line_of_sight_in(&s.walls, pos(s.parent(c)), here) {
                 let (mut best, mut best_g) = (s.parent(c), f64::INFINITY);
                 for &(t, centre) in around.iter().flatten() {
                     if s.closed(t) {
@@ -210,13 +262,18 @@ impl OccupancyGrid {
             let p = s.parent(c);
             let (gp, from) = (s.g(p), pos(p));
             for &(t, centre) in around.iter().flatten() {
-                if s.closed(t) || self.blocked[t] {
+                // A cell whose parent is already `p` has exactly the cost this would give it
+                // (a parent's cost is final once it has children): no distance to compute.
+                if s.closed(t) || self.blocked[t] || s.parent(t) == p {
                     continue;
                 }
                 let cand = gp + from.distance(centre);
                 if cand < s.g(t) {
+                    // A cell's heuristic is the same at each of its (up to eight) relaxations.
+                    let ht = if s.fresh(t) { s.h[t] } else { h(centre) };
                     s.set(t, cand, p);
-                    s.open.push(Open { f: cand + h(centre), node: t });
+                    s.h[t] = ht;
+                    s.open.push(Open { f: cand + ht, node: t });
                 }
             }
         }
@@ -314,11 +371,12 @@ impl Traversal {
     fn new(grid: &OccupancyGrid, a: Point, b: Point) -> Self {
         let to_grid = |p: Point| ((p.x - grid.origin.x) / grid.res, (p.y - grid.origin.y) / grid.res);
         let ((ax, ay), (bx, by)) = (to_grid(a), to_grid(b));
-        let (i, j) = (ax.floor() as i64, ay.floor() as i64);
+        let (fx, fy) = (ax.floor(), ay.floor());
+        let (i, j) = (fx as i64, fy as i64);
         let (ie, je) = (bx.floor() as i64, by.floor() as i64);
         let (dx, dy) = (bx - ax, by - ay);
         let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
-        let next = |v: f64, s: i64| if s > 0 { v.floor() + 1.0 } else { v.floor() };
+        let next = |floor: f64, s: i64| if s > 0 { floor + 1.0 } else { floor };
         Traversal {
             i,
             j,
@@ -326,8 +384,8 @@ impl Traversal {
             je,
             si,
             sj,
-            t_max_x: if dx != 0.0 { (next(ax, si) - ax) / dx } else { f64::INFINITY },
-            t_max_y: if dy != 0.0 { (next(ay, sj) - ay) / dy } else { f64::INFINITY },
+            t_max_x: if dx != 0.0 { (next(fx, si) - ax) / dx } else { f64::INFINITY },
+            t_max_y: if dy != 0.0 { (next(fy, sj) - ay) / dy } else { f64::INFINITY },
             t_dx: if dx != 0.0 { (1.0 / dx).abs() } else { f64::INFINITY },
             t_dy: if dy != 0.0 { (1.0 / dy).abs() } else { f64::INFINITY },
             limit: (ie - i).abs() + (je - j).abs() + 2,
@@ -352,17 +410,47 @@ fn enter_disc(a: Point, b: Point, c: Point, r: f64) -> Point {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SearchScratch {
     g: Vec<f64>,
+    /// The heuristic of each cell this search has set (valid while `g` is).
+    h: Vec<f64>,
     parent: Vec<usize>,
     /// The search that last set the node's cost (closed: the negated search).
     stamp: Vec<i64>,
     search: i64,
     open: BinaryHeap<Open>,
+    /// The searched grid in its blocked border, for the line-of-sight tests.
+    walls: Walls,
+}
+
+/// A grid's cells with a border of blocked cells round them ([`OccupancyGrid::line_of_sight_in`]).
+#[derive(Clone, Debug, Default)]
+struct Walls {
+    /// Cells per row, border included.
+    nxp: usize,
+    cells: Vec<bool>,
+}
+
+impl Walls {
+    fn fill(&mut self, grid: &OccupancyGrid) {
+        let (nxp, nyp) = (grid.nx + 2, grid.ny + 2);
+        self.nxp = nxp;
+        // Every cell is written below: no need to clear the buffer first.
+        self.cells.resize(nxp * nyp, true);
+        self.cells[..nxp].fill(true);
+        self.cells[(nyp - 1) * nxp..].fill(true);
+        for (j, row) in grid.blocked.chunks(grid.nx).enumerate() {
+            let at = (j + 1) * nxp;
+            self.cells[at] = true;
+            self.cells[at + 1..at + 1 + grid.nx].copy_from_slice(row);
+            self.cells[at + 1 + grid.nx] = true;
+        }
+    }
 }
 
 impl SearchScratch {
     fn reset(&mut self, nodes: usize) {
         if self.stamp.len() < nodes {
             self.g.resize(nodes, f64::INFINITY);
+            self.h.resize(nodes, 0.0);
             self.parent.resize(nodes, usize::MAX);
             self.stamp.resize(nodes, 0);
         }
@@ -482,6 +570,8 @@ mod tests {
             let mut g = OccupancyGrid::new(Point::new(-1.3, 0.7), 0.05, 60, 45);
             let fill = rng.random_range(0.0..0.3);
             g.blocked.iter_mut().for_each(|b| *b = rng.random_bool(fill));
+            let mut walls = Walls::default();
+            walls.fill(&g);
             let point = |rng: &mut rand_chacha::ChaCha8Rng| match rng.random_range(0..4) {
                 0 => Point::new(rng.random_range(-1.6..1.9), rng.random_range(0.4..3.3)),
                 1 => Point::new(
@@ -503,11 +593,28 @@ mod tests {
                 };
                 let los = g.line_of_sight(a, b);
                 assert_eq!(los, line_of_sight_reference(&g, a, b), "{a:?} -> {b:?}");
+                assert_eq!(g.line_of_sight_in(&walls, a, b), los, "in its walls: {a:?} -> {b:?}");
                 seen += 1;
                 clear += los as usize;
             }
         }
         assert!(clear > seen / 10 && clear < seen * 9 / 10, "{clear} of {seen} clear");
+    }
+
+    #[test]
+    fn walls_refilled_for_a_smaller_grid_are_those_of_a_fresh_fill() {
+        let (mut big, mut small) = (walled(true), OccupancyGrid::new(Point::new(0.0, 0.0), 0.1, 7, 5));
+        big.blocked[0] = true;
+        small.blocked[3 * 7 + 2] = true;
+        let mut reused = Walls::default();
+        reused.fill(&big);
+        reused.fill(&small);
+        let mut fresh = Walls::default();
+        fresh.fill(&small);
+        assert_eq!((reused.nxp, &reused.cells), (fresh.nxp, &fresh.cells));
+        let free: Vec<usize> = (0..fresh.cells.len()).filter(|&k| !fresh.cells[k]).collect();
+        assert_eq!(free.len(), 7 * 5 - 1, "the grid's free cells inside a blocked border");
+        assert!(fresh.cells[(3 + 1) * 9 + 2 + 1], "the grid's blocked cell, one row and column in");
     }
 
     #[test]
