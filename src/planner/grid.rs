@@ -218,13 +218,18 @@ impl OccupancyGrid {
     ) -> Result<Plan, PlanError> {
         let n = self.nx * self.ny;
         scratch.reset(n + 1);
+        let (xs, ys) = (&mut scratch.xs, &mut scratch.ys);
+        xs.clear();
+        xs.extend((0..self.nx).map(|x| self.origin.x + (x as f64 + 0.5) * self.res));
+        ys.clear();
+        ys.extend((0..self.ny).map(|y| self.origin.y + (y as f64 + 0.5) * self.res));
         // Node n is the start point itself; nodes below n are cells.
         let pos = |k: usize| if k == n { start } else { self.centre(k) };
         let h = |p: Point| (p.distance(target) - radius).max(0.0);
         let s = scratch;
         s.set(n, 0.0, usize::MAX);
         s.set(start_cell, start.distance(self.centre(start_cell)), n);
-        s.open.push(Open { f: s.g(start_cell) + h(self.centre(start_cell)), node: start_cell });
+        s.open.push(Open::new(s.g(start_cell) + h(self.centre(start_cell)), start_cell));
         let in_goal = |p: Point| p.distance(target) <= radius;
         if in_goal(start) {
             return Ok(Plan { points: vec![start], length: 0.0, resolution: self.res });
@@ -235,12 +240,12 @@ impl OccupancyGrid {
         let at_goal = |c: usize, here: Point| {
             if beyond { c != start_cell && self.on_edge(c) } else { in_goal(here) }
         };
-        while let Some(Open { node: c, .. }) = s.open.pop() {
+        while let Some(c) = s.open.pop().map(Open::node) {
             if s.closed(c) {
                 continue;
             }
             let here = self.centre(c);
-            let around = self.neighbours(c);
+            let around = self.neighbours(&s.xs, &s.ys, c);
             // Lazy Theta*: the parent was assumed visible; if not, take the best closed
             // neighbour instead.
             if !self.line_of_sight_in(&s.walls, pos(s.parent(c)), here) {
@@ -273,7 +278,7 @@ impl OccupancyGrid {
                     let ht = if s.fresh(t) { s.h[t] } else { h(centre) };
                     s.set(t, cand, p);
                     s.h[t] = ht;
-                    s.open.push(Open { f: cand + ht, node: t });
+                    s.open.push(Open::new(cand + ht, t));
                 }
             }
         }
@@ -281,8 +286,9 @@ impl OccupancyGrid {
     }
 
     /// The eight cells round cell `k` with their centres, row by row from below (`None` off the
-    /// grid); the centres as [`OccupancyGrid::centre`] gives them, without its division.
-    fn neighbours(&self, k: usize) -> [Option<(usize, Point)>; 8] {
+    /// grid); the centres from `xs` and `ys`, the columns' and rows' centre coordinates as
+    /// [`OccupancyGrid::centre`] computes them (the same values, computed once a search).
+    fn neighbours(&self, xs: &[f64], ys: &[f64], k: usize) -> [Option<(usize, Point)>; 8] {
         let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
         let mut out = [None; 8];
         let mut n = 0;
@@ -293,11 +299,8 @@ impl OccupancyGrid {
                 }
                 let (x, y) = (i + di, j + dj);
                 if x >= 0 && y >= 0 && x < self.nx as i64 && y < self.ny as i64 {
-                    let centre = Point::new(
-                        self.origin.x + (x as f64 + 0.5) * self.res,
-                        self.origin.y + (y as f64 + 0.5) * self.res,
-                    );
-                    out[n] = Some((y as usize * self.nx + x as usize, centre));
+                    let (x, y) = (x as usize, y as usize);
+                    out[n] = Some((y * self.nx + x, Point::new(xs[x], ys[y])));
                 }
                 n += 1;
             }
@@ -419,6 +422,9 @@ pub(crate) struct SearchScratch {
     open: BinaryHeap<Open>,
     /// The searched grid in its blocked border, for the line-of-sight tests.
     walls: Walls,
+    /// The searched grid's column and row centre coordinates.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
 }
 
 /// A grid's cells with a border of blocked cells round them ([`OccupancyGrid::line_of_sight_in`]).
@@ -481,18 +487,28 @@ impl SearchScratch {
     }
 }
 
-/// An open-list entry, ordered so the heap pops the smallest `f` first.
-#[derive(Clone, Debug, PartialEq)]
-struct Open {
-    f: f64,
-    node: usize,
-}
+/// An open-list entry: its `f` and node packed in one integer whose order is theirs (`f` as
+/// `f64::total_cmp` orders it, then the node), reversed so the heap pops the smallest `f`
+/// first. One integer comparison instead of a float's total order and a tie-break: a pop was
+/// an eighth of a search's instructions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Open(u128);
 
-impl Eq for Open {}
+impl Open {
+    fn new(f: f64, node: usize) -> Self {
+        // `total_cmp`'s own mapping of a float to an integer of the same order, then unsigned.
+        let bits = f.to_bits() as i64;
+        let ordered = (bits ^ (((bits >> 63) as u64) >> 1) as i64) as u64 ^ (1 << 63);
+        Open(((ordered as u128) << 64) | node as u128)
+    }
+    fn node(self) -> usize {
+        self.0 as u64 as usize
+    }
+}
 
 impl Ord for Open {
     fn cmp(&self, other: &Self) -> CmpOrdering {
-        other.f.total_cmp(&self.f).then_with(|| other.node.cmp(&self.node))
+        other.0.cmp(&self.0)
     }
 }
 
@@ -599,6 +615,21 @@ mod tests {
             }
         }
         assert!(clear > seen / 10 && clear < seen * 9 / 10, "{clear} of {seen} clear");
+    }
+
+    #[test]
+    fn the_open_list_orders_as_the_float_order_then_the_node() {
+        let fs = [0.0, -0.0, 1e-310, 0.5, 0.5000000000000001, 3.0, 1e300, f64::INFINITY, -2.0];
+        let entries: Vec<(f64, usize)> =
+            fs.iter().flat_map(|&f| [(f, 0usize), (f, 7), (f, usize::MAX >> 1)]).collect();
+        for &(f, n) in &entries {
+            for &(g, m) in &entries {
+                // The heap's order: the smaller key is the greater entry.
+                let expected = g.total_cmp(&f).then_with(|| m.cmp(&n));
+                assert_eq!(Open::new(f, n).cmp(&Open::new(g, m)), expected, "{f} {n} against {g} {m}");
+            }
+        }
+        assert_eq!(Open::new(2.5, 1234).node(), 1234);
     }
 
     #[test]
