@@ -200,9 +200,24 @@ impl EchoMap {
         })
     }
 
-    /// Whether an obstacle of the map lies within `r` m of `p`.
+    /// Whether an obstacle of the map lies within `r` m of `p`: [`EchoMap::obstacles_near`]
+    /// has one, as plain loops over the square's rows (the route asks this for every 5 cm of
+    /// its next 3 m each period, and the iterator's chain cost half again as much).
     pub fn near_obstacle(&self, p: Point, r: f64) -> bool {
-        self.obstacles_near(p, r).next().is_some()
+        let Some(k) = self.index(p) else { return false };
+        let reach = (r / self.config.cell).ceil() as i64;
+        let n = self.n as i64;
+        let (ci, cj) = ((k % self.n) as i64, (k / self.n) as i64);
+        let (i0, i1) = ((ci - reach).max(0), (ci + reach).min(n - 1));
+        for j in (cj - reach).max(0)..=(cj + reach).min(n - 1) {
+            for i in i0..=i1 {
+                let k = (j * n + i) as usize;
+                if self.current(k) > self.config.occupied_above && self.centre(k).distance(p) <= r {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// The evidence for an obstacle at `p` (0 outside the map or once forgotten).
@@ -461,6 +476,30 @@ mod tests {
                 (den.abs() > 1e-12 && t > 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
             })
             .fold(MAX_RANGE, f64::min)
+    }
+
+    #[test]
+    fn near_an_obstacle_is_having_an_obstacle_near() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let config = EchoMapConfig { half_extent: 2.0, ..EchoMapConfig::default() };
+        let (mut near, mut seen) = (0, 0);
+        for _ in 0..20 {
+            let mut m = EchoMap::new(config);
+            for _ in 0..rng.random_range(1..30) {
+                let at = Point::new(rng.random_range(-2.2..2.2), rng.random_range(-2.2..2.2));
+                m.mark_obstacle(at, rng.random_range(0.0..0.1));
+            }
+            for _ in 0..500 {
+                // Points on, near the edge of and off the map, radii up to 0.5 m.
+                let p = Point::new(rng.random_range(-2.5..2.5), rng.random_range(-2.5..2.5));
+                let r = rng.random_range(0.0..0.5);
+                let expected = m.obstacles_near(p, r).next().is_some();
+                assert_eq!(m.near_obstacle(p, r), expected, "{p:?} within {r}");
+                (near, seen) = (near + expected as usize, seen + 1);
+            }
+        }
+        assert!(near > seen / 10 && near < seen * 9 / 10, "{near} of {seen}");
     }
 
     #[test]
