@@ -72,7 +72,7 @@ impl RerunLogger {
     }
 
     /// Whether to ask the navigator for its beliefs and draw them under each robot's
-    /// `…/beliefs` (on by default; navigators that publish none draw nothing).
+    /// `…/beliefs` (on by default; a navigator that publishes none leaves no `…/beliefs` entity).
     pub fn with_beliefs(mut self, drawn: bool) -> Self {
         self.beliefs = drawn;
         self
