@@ -65,10 +65,10 @@ fn f32s(p: Point) -> [f32; 2] {
 }
 
 impl BeliefRows {
-    /// Adds batch row `row`'s beliefs, unless nothing was published.
-    pub fn push(&mut self, row: usize, b: &Beliefs) {
+    /// Adds batch row `row`'s beliefs, unless nothing was published; whether it did.
+    pub fn push(&mut self, row: usize, b: &Beliefs) -> bool {
         if b.is_empty() {
-            return;
+            return false;
         }
         self.rows.push(row);
         if let Some((at, _)) = b.pose {
@@ -87,6 +87,7 @@ impl BeliefRows {
         if let Some((cell, cells)) = &b.map {
             self.maps.push((row, *cell as f32, cells.iter().map(|&p| f32s(p)).collect()));
         }
+        true
     }
 }
 
@@ -139,10 +140,10 @@ mod tests {
             map: Some((0.05, vec![Point::new(4.0, 4.0)])),
             movers: vec![(Point::new(2.0, 2.0), Point::new(1.5, 2.0))],
         };
-        rows.push(0, &b);
+        assert!(rows.push(0, &b));
         b = Beliefs { target: Some(Point::new(6.0, 2.0)), ..Beliefs::default() };
-        rows.push(3, &b);
-        rows.push(4, &Beliefs::default());
+        assert!(rows.push(3, &b));
+        assert!(!rows.push(4, &Beliefs::default()));
         assert_eq!(rows.rows, [0, 3], "a period with nothing published is no row");
         assert_eq!((rows.poses.as_slice(), rows.doing.as_slice()), (&[[1.0, 2.0]][..], &["pursuit"][..]));
         assert_eq!(rows.pose_len, [1, 0]);

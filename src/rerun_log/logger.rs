@@ -274,8 +274,9 @@ impl RerunLogger {
         }
         b.push_strengths(ctx.telemetry.array(&RULE_STRENGTHS));
         let mut first_beliefs = false;
-        if let Some(beliefs) = ctx.telemetry.beliefs().filter(|b| !b.is_empty()) {
-            b.beliefs.push(b.times.len() - 1, beliefs);
+        if let Some(beliefs) = ctx.telemetry.beliefs()
+            && b.beliefs.push(b.times.len() - 1, beliefs)
+        {
             first_beliefs = !std::mem::replace(&mut log.belief_looks, true);
         }
         log.full_path.push(xy(robot.position));
