@@ -190,14 +190,36 @@ impl EchoMap {
     /// if the robot backs or turns. Ask before this sweep is taken into the map (the sweep's
     /// own echo marks the arc).
     pub fn moved_in(&self, pose: OdomPose, i: usize, range: f64, since: f64, unseen_behind: bool) -> bool {
+        self.arc(pose, i, range).all(|(local, k)| {
+            let Some(k) = k else { return false };
+            self.freed[k] as f64 >= since || (unseen_behind && self.forgotten(k) && local.x < 0.0)
+        })
+    }
+
+    /// Whether an echo of sensor `i` at `range` m, taken at `pose`, lies where the map believes
+    /// free space that the sonars saw free at or after `since` (s), at every point of the arc
+    /// and the cell beyond that [`EchoMap::moved_in`] asks: something came into space the map
+    /// holds free. Stricter than `moved_in`: a cell a cone once carved but that holds more
+    /// evidence of echoes than against (a wall a noisy sonar's specular miss read through) does
+    /// not count, nor a cell of which the map has no evidence. Ask before this sweep is taken
+    /// into the map.
+    pub fn moved_into_free(&self, pose: OdomPose, i: usize, range: f64, since: f64) -> bool {
+        self.arc(pose, i, range)
+            .all(|(_, k)| k.is_some_and(|k| self.freed[k] as f64 >= since && self.current(k) < 0.0))
+    }
+
+    /// The points of an echo's arc the moved-in tests ask (five rays across the cone, at the
+    /// reading and a cell beyond), robot frame, with their cells (`None` off the map).
+    fn arc(&self, pose: OdomPose, i: usize, range: f64) -> impl Iterator<Item = (Point, Option<usize>)> + '_ {
         let half = (CONE_DEG / 2.0).to_radians();
         let mount = sonar::mount(i);
         let beyond = [range, range + self.config.cell];
-        [-1.0, -0.5, 0.0, 0.5, 1.0].iter().flat_map(|&f| beyond.map(|r| (f, r))).all(|(f, r)| {
-            let local = mount + Point::from_angle(sonar::axis(i) + f * half) * r;
-            let Some(k) = self.index(pose.to_odom(local)) else { return false };
-            self.freed[k] as f64 >= since || (unseen_behind && self.forgotten(k) && local.x < 0.0)
-        })
+        [-1.0, -0.5, 0.0, 0.5, 1.0].into_iter().flat_map(move |f| beyond.map(|r| (f, r))).map(
+            move |(f, r)| {
+                let local = mount + Point::from_angle(sonar::axis(i) + f * half) * r;
+                (local, self.index(pose.to_odom(local)))
+            },
+        )
     }
 
     /// Whether an obstacle of the map lies within `r` m of `p`: [`EchoMap::obstacles_near`]
@@ -562,6 +584,49 @@ mod tests {
             m.update(pose, &sweep(0.5), now);
         }
         assert!(!was, "standing 4 s, it no longer moved in");
+    }
+
+    #[test]
+    fn a_wall_read_through_once_moved_in_but_not_into_space_the_map_believes_free() {
+        // A wall heard four times at 1 m, then read through once (a noisy sonar's specular
+        // miss), then heard again: its cells were carved within the last 3 s, so `moved_in`
+        // takes the echo for something that came in, but they still hold more evidence of
+        // echoes than against, so `moved_into_free` does not.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.walls_may_go_unheard(0.25);
+        let pose = OdomPose::default();
+        for k in 0..4 {
+            m.update(pose, &sweep(1.0), 0.1 * k as f64);
+        }
+        m.update(pose, &sweep(MAX_RANGE), 0.4);
+        let now = 0.5;
+        assert!(m.moved_in(pose, 4, 1.0, now - 3.0, false));
+        assert!(!m.moved_into_free(pose, 4, 1.0, now - 3.0));
+        // Something that steps into the cone where the map holds the space free (30 empty
+        // sweeps first), then closes in at 0.1 m/s: it is in space believed free for its first
+        // periods (the cells' free evidence outweighs a few echoes), and only moved in once its
+        // own echoes have marked the cells it comes through.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.walls_may_go_unheard(0.25);
+        for k in 0..30 {
+            m.update(pose, &sweep(MAX_RANGE), 0.1 * k as f64);
+        }
+        let mut seq = String::new();
+        for k in 30..60 {
+            let now = 0.1 * k as f64;
+            let d = 0.8 - 0.01 * (k - 30) as f64;
+            let (moved, into_free) =
+                (m.moved_in(pose, 4, d, now - 3.0, false), m.moved_into_free(pose, 4, d, now - 3.0));
+            seq.push(match (moved, into_free) {
+                (true, true) => 'F',
+                (true, false) => 'M',
+                (false, false) => '-',
+                _ => '?',
+            });
+            m.update(pose, &sweep(d), now);
+        }
+        assert!(seq.starts_with("FFF"), "{seq}");
+        assert!(seq[10..].chars().all(|c| c == 'M'), "{seq}");
     }
 
     #[test]
