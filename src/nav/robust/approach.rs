@@ -14,6 +14,19 @@
 //! instead: as many as make its standard error at 1 m at most `min_closing`, for the
 //! sonar's stated range noise (its datasheet; two readings, the plain difference, for exact
 //! sensors).
+//!
+//! That fit needs a second of readings all taken while the robot turns slowly, and a robot that
+//! turns is blind to what closes in meanwhile: with the typical noise profile most of the
+//! crossing suite's hits came while it turned. On request (`intrusion_periods`, off by default)
+//! an echo heard where the echo map believes free space (an intrusion:
+//! [`EchoMap::moved_into_free`], asked in the odometry frame, so turning does not matter), and
+//! after that where the sonars saw free space lately, for `intrusion_periods` running and
+//! nearer than `intrusion_range`, is yielded to as well, whatever its rate. Off by default
+//! because a wall the noisy sonars first hear late (after specular misses carved it) lies in
+//! space the map believed free too: offices yield for minutes. Exact sensors give a rate from
+//! two readings and keep to it.
+//!
+//! [`EchoMap::moved_into_free`]: crate::nav::echo_map::EchoMap::moved_into_free
 
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +60,15 @@ pub struct ApproachConfig {
     /// many seconds ([`EchoMap::moved_in`](crate::nav::echo_map::EchoMap::moved_in)): a still
     /// obstacle's echo never does, however a cone's edge sweeps along it; `None`: every echo.
     pub moved_in_within: Option<f64>,
+    /// With noisy sonars (a fitted rate), an echo heard this many periods running where the map
+    /// believes free space seen within `moved_in_within` s (or, once begun, where it saw free
+    /// space lately), nearer than `intrusion_range`, is yielded to whatever its rate, turning or
+    /// not (see the module's notes); `None` (the default): only closing rates count. It pays
+    /// among movers in the open and costs false yields among walls (docs/noise.md,
+    /// "Intrusions"): `Some(3)` is the measured setting.
+    pub intrusion_periods: Option<u32>,
+    /// How near an intrusion is yielded to, m.
+    pub intrusion_range: f64,
 }
 
 impl Default for ApproachConfig {
@@ -60,6 +82,8 @@ impl Default for ApproachConfig {
             max_closing: 0.35,
             window: None,
             moved_in_within: Some(3.0),
+            intrusion_periods: None,
+            intrusion_range: 1.0,
         }
     }
 }
@@ -100,6 +124,8 @@ pub struct Approach {
     history: std::collections::VecDeque<([f64; COUNT], f64, bool)>,
     /// Per sonar, periods in a row its echo has closed in.
     closing_for: [u32; COUNT],
+    /// Per sonar, periods in a row its echo was heard where the map believed free space.
+    intruding_for: [u32; COUNT],
     until: f64,
     /// Whether the last update saw an approach (not only held the yield).
     seen: bool,
@@ -181,20 +207,23 @@ impl Approach {
     /// Takes the period's readings and the robot's speed and turn rate; returns whether the
     /// robot should yield now.
     pub fn update(&mut self, sonar: &[f64; COUNT], speed: f64, turn_rate: f64, dt: f64, now: f64) -> bool {
-        self.update_moved(sonar, &[true; COUNT], speed, turn_rate, dt, now)
+        let places = EchoPlaces { moved_in: [true; COUNT], into_free: [false; COUNT] };
+        self.update_placed(sonar, &places, speed, turn_rate, dt, now)
     }
 
-    /// [`Approach::update`], where only the echoes marked in `moved_in` can be movers (their
-    /// arcs lie in space seen free: see [`ApproachConfig::moved_in_within`]).
-    pub fn update_moved(
+    /// [`Approach::update`], where only the echoes marked in `places.moved_in` can be movers
+    /// (their arcs lie in space seen free: see [`ApproachConfig::moved_in_within`]), and those
+    /// in `places.into_free` are intrusions (see [`ApproachConfig::intrusion_periods`]).
+    pub fn update_placed(
         &mut self,
         sonar: &[f64; COUNT],
-        moved_in: &[bool; COUNT],
+        places: &EchoPlaces,
         speed: f64,
         turn_rate: f64,
         dt: f64,
         now: f64,
     ) -> bool {
+        let moved_in = &places.moved_in;
         let comparable = turn_rate.abs() <= self.config.max_turn_rate && dt > 0.0;
         // The speed now, unless a fitted window says otherwise.
         self.rated_speed = speed.abs();
@@ -225,11 +254,25 @@ impl Approach {
                         && sonar[i] / -rate < self.config.horizon
                 });
             self.closing_for[i] = if closes { self.closing_for[i] + 1 } else { 0 };
+            // An intrusion begins where the map believed the space free and goes on while the
+            // echo keeps to space seen free lately (its own echoes soon mark the cells it is in).
+            // An intrusion begins where the map believed the space free and goes on while the
+            // echo keeps to space seen free lately (its own echoes soon mark the cells it is in).
+            let intrudes = places.into_free[i] || (self.intruding_for[i] > 0 && moved_in[i]);
+            self.intruding_for[i] = if intrudes { self.intruding_for[i] + 1 } else { 0 };
             self.closing[i] = None;
             if self.closing_for[i] >= self.config.periods {
                 self.until = now + self.config.hold;
                 self.seen = true;
                 self.closing[i] = closing.map(|(_, rate)| -rate);
+            } else if self.window > 2
+                && sonar[i] < self.config.intrusion_range
+                && self.config.intrusion_periods.is_some_and(|n| self.intruding_for[i] >= n)
+            {
+                // Yielded to, but not `seen`: the retreat answers only closing rates measured
+                // standing, and an intrusion has no rate (its arrow is drawn with none).
+                self.until = now + self.config.hold;
+                self.closing[i] = Some(0.0);
             }
         }
         let yielding = now < self.until;
@@ -256,7 +299,7 @@ impl Strategy for Approach {
     }
     fn perceive(&mut self, p: &mut Period<'_>) {
         p.approaching =
-            self.update_moved(&p.sensors.sonar, &p.moved_in, p.speed(), p.turn_rate(), p.dt, p.now);
+            self.update_placed(&p.sensors.sonar, &p.echo_places, p.speed(), p.turn_rate(), p.dt, p.now);
         p.mover_seen = self.seen();
         p.mover_seen_at = self.rated_speed();
         self.sighted_from = (p.sensors.sonar, p.pose);
@@ -273,6 +316,24 @@ impl Strategy for Approach {
             let at = |d: f64| pose.to_odom(sonar::echo(i, d.max(0.0)));
             b.movers.push((at(readings[i]), at(readings[i] - rate)));
         }
+    }
+}
+
+/// Per sonar, where this period's echo lies in the echo map (asked before the sweep marks it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EchoPlaces {
+    /// Its whole arc lies where the sonars saw free space lately (something moved in:
+    /// [`EchoMap::moved_in`](crate::nav::echo_map::EchoMap::moved_in)).
+    pub moved_in: [bool; COUNT],
+    /// Its whole arc lies where the map still believes free space seen lately (an intrusion:
+    /// [`EchoMap::moved_into_free`](crate::nav::echo_map::EchoMap::moved_into_free)).
+    pub into_free: [bool; COUNT],
+}
+
+impl Default for EchoPlaces {
+    /// Every echo may be a mover; none is an intrusion (no map was asked).
+    fn default() -> Self {
+        EchoPlaces { moved_in: [true; COUNT], into_free: [false; COUNT] }
     }
 }
 
@@ -427,7 +488,14 @@ mod tests {
             let mut s = [MAX_RANGE; COUNT];
             (0..=3).any(|k| {
                 s[1] = 0.6 - 0.02 * k as f64;
-                a.update_moved(&s, &moved, 0.0, 0.0, 0.1, 0.1 * k as f64)
+                a.update_placed(
+                    &s,
+                    &EchoPlaces { moved_in: moved, ..Default::default() },
+                    0.0,
+                    0.0,
+                    0.1,
+                    0.1 * k as f64,
+                )
             })
         };
         assert!(run([true; COUNT]));
@@ -441,10 +509,74 @@ mod tests {
         let yielded: Vec<bool> = (0..=5)
             .map(|k| {
                 s[1] = 0.6 - 0.02 * k as f64;
-                a.update_moved(&s, &[k != 2; COUNT], 0.0, 0.0, 0.1, 0.1 * k as f64)
+                a.update_placed(
+                    &s,
+                    &EchoPlaces { moved_in: [k != 2; COUNT], ..Default::default() },
+                    0.0,
+                    0.0,
+                    0.1,
+                    0.1 * k as f64,
+                )
             })
             .collect();
         assert_eq!(yielded, [false, false, false, false, false, true]);
+    }
+
+    #[test]
+    fn with_noisy_sonars_an_intrusion_is_yielded_to_while_turning_and_the_yield_ends_after_the_hold() {
+        // Noisy sonars (an 11-reading fit), the robot turning at 0.5 rad/s: no reading is
+        // compared, so no closing rate is fitted. An echo on the right at 0.8 m whose arc lies
+        // where the map believes free space: yielded to in the third period running, not seen
+        // (no rate: the retreat does not answer it), held for `hold` after it stops.
+        let c = ApproachConfig { intrusion_periods: Some(3), ..ApproachConfig::default() };
+        let intruding = |on: bool| {
+            let mut into_free = [false; COUNT];
+            into_free[1] = on;
+            EchoPlaces { moved_in: into_free, into_free }
+        };
+        let mut s = [MAX_RANGE; COUNT];
+        s[1] = 0.8;
+        let mut a = Approach::with_noise(c, 11, 0.02, 0.01);
+        for k in 0..3 {
+            let yielded = a.update_placed(&s, &intruding(true), 0.0, 0.5, 0.1, 0.1 * k as f64);
+            assert_eq!(yielded, k == 2, "period {k}");
+            assert!(!a.seen());
+        }
+        assert!(a.update_placed(&s, &intruding(false), 0.0, 0.5, 0.1, 1.1), "within the hold");
+        assert!(!a.update_placed(&s, &intruding(false), 0.0, 0.5, 0.1, 1.3), "the hold is over");
+        // One period out of free space resets the count.
+        let mut a = Approach::with_noise(c, 11, 0.02, 0.01);
+        let yielded: Vec<bool> =
+            (0..5).map(|k| a.update_placed(&s, &intruding(k != 1), 0.0, 0.5, 0.1, 0.1 * k as f64)).collect();
+        assert_eq!(yielded, [false, false, false, false, true]);
+        // It begins only in space believed free, and goes on while the echo keeps to space
+        // seen free lately (`moved_in`), as a mover's does once its own echoes mark its cells.
+        let moved_only = {
+            let mut moved_in = [false; COUNT];
+            moved_in[1] = true;
+            EchoPlaces { moved_in, into_free: [false; COUNT] }
+        };
+        let mut a = Approach::with_noise(c, 11, 0.02, 0.01);
+        let yielded: Vec<bool> =
+            (0..4).map(|k| a.update_placed(&s, &moved_only, 0.0, 0.5, 0.1, 0.1 * k as f64)).collect();
+        assert_eq!(yielded, [false; 4], "moved in, never into space believed free");
+        let mut a = Approach::with_noise(c, 11, 0.02, 0.01);
+        let places = |k: usize| if k == 0 { intruding(true) } else { moved_only };
+        let yielded: Vec<bool> =
+            (0..4).map(|k| a.update_placed(&s, &places(k), 0.0, 0.5, 0.1, 0.1 * k as f64)).collect();
+        assert_eq!(yielded, [false, false, true, true]);
+        // Beyond the range, or with the intrusions off: nothing.
+        let run = |mut a: Approach, d: f64| {
+            let mut s = [MAX_RANGE; COUNT];
+            s[1] = d;
+            (0..10).any(|k| a.update_placed(&s, &intruding(true), 0.0, 0.5, 0.1, 0.1 * k as f64))
+        };
+        assert!(run(Approach::with_noise(c, 11, 0.02, 0.01), 0.99));
+        assert!(!run(Approach::with_noise(c, 11, 0.02, 0.01), 1.01));
+        let off = ApproachConfig { intrusion_periods: None, ..c };
+        assert!(!run(Approach::with_noise(off, 11, 0.02, 0.01), 0.8));
+        // Exact sensors keep to the rate of two readings: an intrusion alone is not yielded to.
+        assert!(!run(Approach::new(c), 0.8));
     }
 
     #[test]

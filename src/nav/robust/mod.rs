@@ -35,7 +35,7 @@ pub mod stall;
 
 use serde::{Deserialize, Serialize};
 
-use self::approach::{Approach, ApproachConfig, Yield};
+use self::approach::{Approach, ApproachConfig, EchoPlaces, Yield};
 use self::dropout::{Dropout, DropoutConfig};
 use self::graze::{Graze, GrazeConfig};
 use self::guard::{Guard, GuardConfig};
@@ -392,24 +392,33 @@ impl Driver for RobustNavigator {
         }
         // Which echoes lie where the sonars saw free space lately, asked before this sweep
         // marks its own arcs.
-        let moved_in = match self.config.approach.and_then(|a| Some((a.moved_in_within?, a.max_turn_rate))) {
-            Some((within, max_turn_rate)) => {
+        let echo_places = match self.config.approach.and_then(|a| Some((a.moved_in_within?, a))) {
+            Some((within, a)) => {
                 // Driving forward, turning no faster than the approach compares readings at.
                 let odometry = &sensors.odometry;
-                let forward = odometry.speed() >= 0.0 && odometry.turn_rate().abs() <= max_turn_rate;
-                std::array::from_fn(|i| {
+                let forward = odometry.speed() >= 0.0 && odometry.turn_rate().abs() <= a.max_turn_rate;
+                let since = now - within;
+                let moved_in: [bool; COUNT] = std::array::from_fn(|i| {
                     let d = sensors.sonar[i];
-                    d < MAX_RANGE && self.map.moved_in(pose, i, d, now - within, forward)
-                })
+                    d < MAX_RANGE && self.map.moved_in(pose, i, d, since, forward)
+                });
+                // Only echoes that moved in can lie in space still believed free.
+                let into_free = std::array::from_fn(|i| {
+                    let d = sensors.sonar[i];
+                    a.intrusion_periods.is_some()
+                        && moved_in[i]
+                        && self.map.moved_into_free(pose, i, d, since)
+                });
+                EchoPlaces { moved_in, into_free }
             }
-            None => [true; COUNT],
+            None => EchoPlaces::default(),
         };
         self.map.update(pose, &sensors.sonar, now);
         // The strip ahead, for the stall and the guard: the guard's margins, its defaults when it is off.
         let strip = self.config.guard.unwrap_or_default();
         let mut p = Period::new(sensors, pose, target, now, dt, &mut self.map, &mut self.trail, strip);
         p.echoes_may_miss = self.echoes_may_miss;
-        p.moved_in = moved_in;
+        p.echo_places = echo_places;
         for s in &mut self.strategies {
             s.perceive(&mut p);
         }

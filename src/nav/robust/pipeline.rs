@@ -17,6 +17,7 @@
 //! ([`super::strategies`]).
 
 use super::GivingWay;
+use super::approach::EchoPlaces;
 use super::guard::{Clearance, GuardConfig};
 use super::retreat::Trail;
 use super::stall::Escape;
@@ -84,9 +85,10 @@ pub struct Period<'a> {
     pub escape: Escape,
     /// How the robot gives way this period.
     pub giving_way: GivingWay,
-    /// Per sonar, whether its echo lies where the sonars saw free space lately (something moved
-    /// in: [`EchoMap::moved_in`]); every one when `approach` does not ask.
-    pub moved_in: [bool; crate::robot::sonar::COUNT],
+    /// Per sonar, where its echo lies in the map: where the sonars saw free space lately
+    /// (something moved in: [`EchoMap::moved_in`]; every one when `approach` does not ask),
+    /// and where the map still believes free space (an intrusion; none unless asked).
+    pub echo_places: EchoPlaces,
     /// Whether the sonars may miss an echo (missed or specular, by their datasheet): then one
     /// sweep showing a cell free does not outweigh the map's settled evidence near the robot.
     pub echoes_may_miss: bool,
@@ -123,7 +125,7 @@ impl<'a> Period<'a> {
             approaching: false,
             escape: Escape::None,
             giving_way: GivingWay::None,
-            moved_in: [true; crate::robot::sonar::COUNT],
+            echo_places: EchoPlaces::default(),
             echoes_may_miss: false,
             strip,
             clearance: None,
