@@ -124,7 +124,7 @@ pub struct Approach {
     history: std::collections::VecDeque<([f64; COUNT], f64, bool)>,
     /// Per sonar, periods in a row its echo has closed in.
     closing_for: [u32; COUNT],
-    /// Per sonar, periods in a row its echo was heard where the map believed free space.
+    /// Per sonar, periods its echo's intrusion has lasted (0: none).
     intruding_for: [u32; COUNT],
     until: f64,
     /// Whether the last update saw an approach (not only held the yield).
@@ -207,8 +207,7 @@ impl Approach {
     /// Takes the period's readings and the robot's speed and turn rate; returns whether the
     /// robot should yield now.
     pub fn update(&mut self, sonar: &[f64; COUNT], speed: f64, turn_rate: f64, dt: f64, now: f64) -> bool {
-        let places = EchoPlaces { moved_in: [true; COUNT], into_free: [false; COUNT] };
-        self.update_placed(sonar, &places, speed, turn_rate, dt, now)
+        self.update_placed(sonar, &EchoPlaces::default(), speed, turn_rate, dt, now)
     }
 
     /// [`Approach::update`], where only the echoes marked in `places.moved_in` can be movers
@@ -254,8 +253,6 @@ impl Approach {
                         && sonar[i] / -rate < self.config.horizon
                 });
             self.closing_for[i] = if closes { self.closing_for[i] + 1 } else { 0 };
-            // An intrusion begins where the map believed the space free and goes on while the
-            // echo keeps to space seen free lately (its own echoes soon mark the cells it is in).
             // An intrusion begins where the map believed the space free and goes on while the
             // echo keeps to space seen free lately (its own echoes soon mark the cells it is in).
             let intrudes = places.into_free[i] || (self.intruding_for[i] > 0 && moved_in[i]);
