@@ -566,26 +566,22 @@ fn with_typical_noise_and_intrusions_a_mover_crossing_ahead_while_the_robot_turn
     // record's seed. With noisy sonars the closing rate is fitted over a second of readings all
     // taken turning slowly, so a robot turning on the spot is blind to what closes in: as
     // shipped a mover crossing ahead hits it at 39 s while it turns. With the intrusion test
-    // (`ApproachConfig::intrusion_periods`, opt-in: `worlds/controllers/robust-intrusions.ron`), the mover's echo is heard where the echo
-    // map held the space free, the robot yields, and it arrives untouched. Measured on the
-    // simulated world: the contact and what the robot did then.
+    // (`ApproachConfig::intrusion_periods`, opt-in: `worlds/controllers/robust-intrusions.ron`),
+    // the mover's echo is heard where the echo map held the space free, the robot yields, and
+    // it arrives untouched. Measured on the simulated world: the contact and what the robot did
+    // then.
     let world = generate::generate(&Kind::default_named("crossing").unwrap(), 1, 39).unwrap();
-    let config = SimConfig {
-        noise: Some(NoiseModel::typical()),
-        seed: 1179953353565833141,
-        time_limit: Some(400.0),
-        ..SimConfig::default()
-    };
-    let (o, _, _) = drive_configured(Choice::named("robust"), &world, config.clone());
+    let (typical, seed) = (NoiseModel::typical(), 1179953353565833141);
+    let (o, _) = drive_noisy(Choice::named("robust"), &world, &typical, seed, 400.0);
     let hit = o.contacts.first().and_then(|c| c.mover.filter(|_| matches!(c.with, ContactWith::Mover(_))));
     assert!(hit.is_some_and(|h| h.robot_motion == RobotMotion::Turning), "as shipped: {}", o.summary());
     let intrusions = Choice {
         config_file: Some(repo("worlds/controllers/robust-intrusions.ron")),
         ..Choice::named("robust")
     };
-    let (o, path, target) = drive_configured(intrusions, &world, config);
+    let (o, miss) = drive_noisy(intrusions, &world, &typical, seed, 400.0);
     assert!(o.reached && o.collisions == 0, "with intrusions: {}", o.summary());
-    assert!(path.last().unwrap().distance(target) <= world.reach_radius + 0.01);
+    assert!(miss <= world.reach_radius + 0.01, "ends {miss} m from the target");
 }
 
 #[test]
