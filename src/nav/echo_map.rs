@@ -37,6 +37,11 @@ pub struct EchoMapConfig {
     pub forget_after: f64,
     /// Free space is carved only this far, m (farther readings are the least precise).
     pub carve_range: f64,
+    /// Where the sonars may not hear walls met at a glancing angle (their datasheet's specular
+    /// misses), keep a settled wall cell against readings that meet its wall too obliquely to
+    /// have heard it, and let one read through squarely go ([`EchoMap::walls_may_go_unheard`]).
+    /// Off by default: measured and not kept as the default (docs/noise.md).
+    pub keep_glancing_walls: bool,
 }
 
 impl Default for EchoMapConfig {
@@ -51,6 +56,7 @@ impl Default for EchoMapConfig {
             occupied_above: 0.5,
             forget_after: 300.0,
             carve_range: MAX_RANGE,
+            keep_glancing_walls: false,
         }
     }
 }
@@ -71,9 +77,13 @@ pub struct EchoMap {
     /// Whether each cell is in `touched`.
     listed: Vec<bool>,
     now: f64,
-    /// Share of `miss` a free reading takes from a cell holding at least `SETTLED` evidence; 1
-    /// unless the sonars may not hear walls (see [`EchoMap::walls_may_go_unheard`]).
+    /// Share of `miss` a free reading takes from a cell holding at least `SETTLED` evidence (with
+    /// glancing walls kept: whose wall's direction is unknown); 1 unless the sonars may not hear
+    /// walls (see [`EchoMap::walls_may_go_unheard`]).
     settled_miss_share: f32,
+    /// The cosine of the incidence (from a wall's normal) beyond which a reading may not hear
+    /// the wall; `None` unless the sonars may not hear walls and the map keeps glancing walls.
+    unheard_beyond_cos: Option<f64>,
 }
 
 /// Evidence of a few echoes (each adds `hit`, 1 by default): a cell heard this often is taken
@@ -96,29 +106,79 @@ impl EchoMap {
             listed: vec![false; n * n],
             now: 0.0,
             settled_miss_share: 1.0,
+            unheard_beyond_cos: None,
         }
     }
 
-    /// Tells the map that its sonars do not hear flat surfaces met at a glancing angle (their
-    /// datasheet's specular misses): a cone then reads past a wall it crosses, and its free
-    /// evidence erased the walls of maze corridors the robot drove along (with the typical
-    /// noise profile, 84 % of a quarter of the maze suite against 100 % without specular
-    /// misses). Cells holding at least [`SETTLED`] evidence then lose only `share` of the free
-    /// evidence a reading gives. (Tried: only cells settled for 5 s, to let a passing mover's
-    /// echoes go as fast as before; on the whole suites with the typical profile the mazes and
-    /// the paper's worlds lost more than the mover fields gained.)
-    pub fn walls_may_go_unheard(&mut self, share: f32) {
+    /// Tells the map that its sonars do not hear flat surfaces met beyond `incidence_deg` from
+    /// their normal (their datasheet's specular misses): a cone then reads past a wall it
+    /// crosses, and its free evidence erased the walls of maze corridors the robot drove along
+    /// (with the typical noise profile, 84 % of a quarter of the maze suite against 100 % without
+    /// specular misses). Cells holding at least [`SETTLED`] evidence then lose only `share` of
+    /// the free evidence a reading gives. (Tried: only cells settled for 5 s, to let a passing
+    /// mover's echoes go as fast as before; on the whole suites with the typical profile the
+    /// mazes and the paper's worlds lost more than the mover fields gained.)
+    ///
+    /// With [`EchoMapConfig::keep_glancing_walls`], a settled cell on a wall whose direction its
+    /// neighbours show ([`EchoMap::wall_normal`]) instead loses nothing to a reading whose ray
+    /// meets that wall more than `incidence_deg` less half a cone from its normal (no ray of
+    /// the cone could have met it squarely enough to be heard), and the whole of it to a reading
+    /// meeting it squarely, which the wall would have echoed; `share` where the direction is
+    /// unknown (a lone cell, a corner).
+    pub fn walls_may_go_unheard(&mut self, share: f32, incidence_deg: f64) {
         self.settled_miss_share = share.clamp(0.0, 1.0);
+        self.unheard_beyond_cos = self.config.keep_glancing_walls.then(|| {
+            let beyond = (incidence_deg - CONE_DEG / 2.0).clamp(0.0, 90.0);
+            beyond.to_radians().cos()
+        });
     }
 
-    /// The share of a free reading's evidence cell `k` loses.
-    fn miss_share(&self, k: usize) -> f32 {
+    /// The share of a free reading's evidence cell `k` loses, the reading's ray from its sonar
+    /// to the cell along `ray`.
+    fn miss_share(&self, k: usize, ray: Point) -> f32 {
         // Exact sensors' maps (share 1) skip the look-up: this runs for every cell a cone carves.
-        if self.settled_miss_share < 1.0 && self.current(k) >= SETTLED {
-            self.settled_miss_share
-        } else {
-            1.0
+        if self.settled_miss_share >= 1.0 || self.current(k) < SETTLED {
+            return 1.0;
         }
+        let Some(unheard_beyond) = self.unheard_beyond_cos else { return self.settled_miss_share };
+        match self.wall_normal(k) {
+            Some(n) if (ray.x * n.x + ray.y * n.y).abs() / ray.norm().max(1e-12) < unheard_beyond => 0.0,
+            Some(_) => 1.0,
+            None => self.settled_miss_share,
+        }
+    }
+
+    /// The unit normal of the wall cell `k` lies on: across the principal axis of the obstacle
+    /// cells within 3 cells of it (15 cm), if there are at least 3 and they lie along a line
+    /// (the spread across the axis under a quarter of that along it).
+    fn wall_normal(&self, k: usize) -> Option<Point> {
+        const REACH: i64 = 3;
+        let n = self.n as i64;
+        let (ci, cj) = ((k % self.n) as i64, (k / self.n) as i64);
+        let (mut m, mut sx, mut sy, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for j in (cj - REACH).max(0)..=(cj + REACH).min(n - 1) {
+            for i in (ci - REACH).max(0)..=(ci + REACH).min(n - 1) {
+                if self.current((j * n + i) as usize) > self.config.occupied_above {
+                    let (x, y) = ((i - ci) as f64, (j - cj) as f64);
+                    m += 1.0;
+                    (sx, sy) = (sx + x, sy + y);
+                    (sxx, syy, sxy) = (sxx + x * x, syy + y * y, sxy + x * y);
+                }
+            }
+        }
+        if m < 3.0 {
+            return None;
+        }
+        let (vx, vy) = (sxx / m - (sx / m).powi(2), syy / m - (sy / m).powi(2));
+        let cxy = sxy / m - sx * sy / (m * m);
+        // The covariance's eigenvalues: along the axis and across it.
+        let (mid, half) = (0.5 * (vx + vy), (0.25 * (vx - vy).powi(2) + cxy * cxy).sqrt());
+        let (along, across) = (mid + half, mid - half);
+        if along <= 0.0 || across > 0.25 * along {
+            return None;
+        }
+        let axis = 0.5 * (2.0 * cxy).atan2(vx - vy);
+        Some(Point::from_angle(axis + std::f64::consts::FRAC_PI_2))
     }
 
     /// The settings.
@@ -355,7 +415,10 @@ impl EchoMap {
                     {
                         match e {
                             Evidence::Echo => self.add(k, self.config.hit),
-                            Evidence::Free => self.add(k, -self.config.miss * self.miss_share(k)),
+                            Evidence::Free => {
+                                let share = self.miss_share(k, p - cone.origin);
+                                self.add(k, -self.config.miss * share)
+                            }
                         }
                     }
                     x += c;
@@ -593,7 +656,7 @@ mod tests {
         // takes the echo for something that came in, but they still hold more evidence of
         // echoes than against, so `moved_into_free` does not.
         let mut m = EchoMap::new(EchoMapConfig::default());
-        m.walls_may_go_unheard(0.25);
+        m.walls_may_go_unheard(0.25, 40.0);
         let pose = OdomPose::default();
         for k in 0..4 {
             m.update(pose, &sweep(1.0), 0.1 * k as f64);
@@ -607,7 +670,7 @@ mod tests {
         // periods (the cells' free evidence outweighs a few echoes), and only moved in once its
         // own echoes have marked the cells it comes through.
         let mut m = EchoMap::new(EchoMapConfig::default());
-        m.walls_may_go_unheard(0.25);
+        m.walls_may_go_unheard(0.25, 40.0);
         for k in 0..30 {
             m.update(pose, &sweep(MAX_RANGE), 0.1 * k as f64);
         }
@@ -726,30 +789,91 @@ mod tests {
         assert_eq!(m.obstacles().filter(|q| q.norm() <= 2.0).count(), near(&m));
     }
 
+    /// The centre of the default map's cell holding `p`.
+    fn centre_of(p: Point) -> Point {
+        let m = EchoMap::new(EchoMapConfig { half_extent: 3.0, ..EchoMapConfig::default() });
+        m.centre(m.index(p).unwrap())
+    }
+
     #[test]
-    fn a_settled_wall_outlasts_readings_past_it_when_walls_may_go_unheard() {
-        // A wall 0.5 m ahead heard four times (evidence at the clamp, 4), then read past (1.5 m)
-        // until the map no longer holds it; the cell on the cone's axis at the wall.
-        let wall = sonar::mount(4) + Point::from_angle(sonar::axis(4)) * 0.5;
-        let readings_past = |share: Option<f32>| {
-            let mut m = EchoMap::new(EchoMapConfig::default());
-            if let Some(s) = share {
-                m.walls_may_go_unheard(s);
+    fn a_settled_wall_read_through_squarely_goes_and_one_of_unknown_direction_outlasts_it() {
+        // The cell on the front cone's axis 0.5 m ahead, made an obstacle (evidence 4), then
+        // read past (1.5 m) until the map no longer holds it.
+        let at = centre_of(sonar::mount(4) + Point::from_angle(sonar::axis(4)) * 0.5);
+        let readings_past = |unheard: Option<f32>, heard: fn(&mut EchoMap, Point)| {
+            let mut m = EchoMap::new(EchoMapConfig { keep_glancing_walls: true, ..EchoMapConfig::default() });
+            if let Some(s) = unheard {
+                m.walls_may_go_unheard(s, 40.0);
             }
-            let periods = 4;
-            for k in 0..periods {
-                m.update(OdomPose::default(), &sweep(0.5), 0.1 * k as f64);
-            }
-            assert!(m.evidence_at(wall) >= SETTLED);
+            heard(&mut m, at);
+            assert!(m.evidence_at(at) >= SETTLED);
             (1..100).find(|&k| {
-                m.update(OdomPose::default(), &sweep(1.5), 0.1 * (periods + k) as f64);
-                !m.occupied(wall)
+                m.update(OdomPose::default(), &sweep(1.5), 0.1 * k as f64);
+                !m.occupied(at)
             })
         };
-        // Exact sensors: every reading past takes `miss` (0.5) from 4: gone after 7.
-        assert_eq!(readings_past(None), Some(7));
-        assert_eq!(readings_past(Some(1.0)), Some(7));
-        // A quarter of it down to the settled level (2), then the whole: 16 + 4.
-        assert_eq!(readings_past(Some(0.25)), Some(20));
+        // A wall across the axis (its echo's arc, heard four times): read through squarely, it
+        // would have echoed, so every reading takes `miss` (0.5) from 4: gone after 7, as with
+        // exact sensors.
+        let wall: fn(&mut EchoMap, Point) = |m, _| {
+            for k in 0..4 {
+                m.update(OdomPose::default(), &sweep(0.5), -1.0 + 0.1 * k as f64);
+            }
+        };
+        assert_eq!(readings_past(None, wall), Some(7));
+        assert_eq!(readings_past(Some(0.25), wall), Some(7));
+        // A lone cell (no wall direction): a quarter of it down to the settled level (2), then
+        // the whole: 16 + 4.
+        let lone: fn(&mut EchoMap, Point) = |m, p| m.mark_obstacle(p, 0.0);
+        assert_eq!(readings_past(None, lone), Some(7));
+        assert_eq!(readings_past(Some(0.25), lone), Some(20));
+        // With glancing walls not kept (the default), every settled cell takes the quarter.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.walls_may_go_unheard(0.25, 40.0);
+        wall(&mut m, at);
+        let gone = (1..100).find(|&k| {
+            m.update(OdomPose::default(), &sweep(1.5), 0.1 * k as f64);
+            !m.occupied(at)
+        });
+        assert_eq!(gone, Some(20));
+    }
+
+    #[test]
+    fn a_wall_along_the_cones_is_kept_where_the_sonars_may_not_hear_it() {
+        // A wall along the robot's way, 0.3 m to its left from 0.2 to 1.6 m ahead, then read
+        // past by the front sonar (2 m): its rays meet the wall more than 27.5° (40° less half
+        // a cone) from its normal, where a sonar with specular misses may not hear it.
+        let wall_cells = |unheard: bool| {
+            let mut m = EchoMap::new(EchoMapConfig { keep_glancing_walls: true, ..EchoMapConfig::default() });
+            if unheard {
+                m.walls_may_go_unheard(0.25, 40.0);
+            }
+            for k in 0..=28 {
+                m.mark_obstacle(centre_of(Point::new(0.2 + 0.05 * k as f64, 0.3)), 0.0);
+            }
+            let before = m.obstacles().count();
+            for k in 0..40 {
+                let mut s = [MAX_RANGE; COUNT];
+                s[4] = 2.0;
+                m.update(OdomPose::default(), &s, 0.1 * k as f64);
+            }
+            // (The reading's own arc, 2 m ahead, is no part of the wall.)
+            (before, m.obstacles().filter(|p| p.x < 1.7).count())
+        };
+        let (before, kept) = wall_cells(true);
+        assert_eq!(kept, before, "no cell of the wall lost");
+        let (before, kept) = wall_cells(false);
+        assert!(kept < before, "exact sensors' readings carve it: {kept} of {before} left");
+        // The wall's direction as its cells give it: the normal across it.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        for k in 0..10 {
+            m.mark_obstacle(centre_of(Point::new(0.05 * k as f64, 0.05 * k as f64)), 0.0);
+        }
+        let n = m.wall_normal(m.index(Point::new(0.2, 0.2)).unwrap()).unwrap();
+        assert!((n.x + n.y).abs() < 1e-9 && (n.norm() - 1.0).abs() < 1e-9, "{n:?}");
+        // A blob has none.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.mark_obstacle(Point::new(1.0, 1.0), 0.1);
+        assert_eq!(m.wall_normal(m.index(Point::new(1.0, 1.0)).unwrap()), None);
     }
 }

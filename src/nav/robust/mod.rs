@@ -290,8 +290,8 @@ pub struct RobustNavigator {
     strengths: Vec<f64>,
     /// Whether the sonars may miss echoes, by their datasheet.
     echoes_may_miss: bool,
-    /// Whether they may not hear flat walls met at a glancing angle, by their datasheet.
-    walls_unheard: bool,
+    /// Beyond which incidence they may not hear flat walls, by their datasheet (degrees).
+    walls_unheard_beyond_deg: Option<f64>,
     /// When the echo map was last published as a belief, s.
     map_published_at: f64,
 }
@@ -299,8 +299,9 @@ pub struct RobustNavigator {
 /// How often the echo map is published as a belief, s.
 const MAP_BELIEF_EVERY: f64 = 1.0;
 
-/// Share of a free reading's evidence that a settled wall of the echo map loses when the sonars
-/// may not hear walls (a quarter: a wall heard four times outlasts sixteen readings past it).
+/// Share of a free reading's evidence that a settled cell of the echo map, of a wall whose
+/// direction it cannot tell, loses when the sonars may not hear walls (a quarter: a cell heard
+/// four times outlasts sixteen readings past it).
 const UNHEARD_WALL_MISS_SHARE: f32 = 0.25;
 
 /// The echo map's half extent for a target at `target` (odometry frame: from the start): the
@@ -326,7 +327,7 @@ impl RobustNavigator {
             trail: Trail::default(),
             strategies: strategies(&config, &Datasheet::default()),
             echoes_may_miss: false,
-            walls_unheard: false,
+            walls_unheard_beyond_deg: None,
             map_published_at: f64::NEG_INFINITY,
             config,
         })
@@ -370,7 +371,7 @@ impl Driver for RobustNavigator {
         self.strategies = strategies(&self.config, spec);
         let sonar = &spec.sonar_noise;
         self.echoes_may_miss = sonar.missed_echo_probability > 0.0 || sonar.specular_incidence_deg.is_some();
-        self.walls_unheard = sonar.specular_incidence_deg.is_some();
+        self.walls_unheard_beyond_deg = sonar.specular_incidence_deg;
     }
 
     fn on_control(&mut self, ctx: &mut RobotContext<'_>) {
@@ -386,8 +387,8 @@ impl Driver for RobustNavigator {
             if half_extent > self.config.map.half_extent {
                 self.map = EchoMap::new(EchoMapConfig { half_extent, ..self.config.map });
             }
-            if self.walls_unheard {
-                self.map.walls_may_go_unheard(UNHEARD_WALL_MISS_SHARE);
+            if let Some(incidence) = self.walls_unheard_beyond_deg {
+                self.map.walls_may_go_unheard(UNHEARD_WALL_MISS_SHARE, incidence);
             }
         }
         // Which echoes lie where the sonars saw free space lately, asked before this sweep
