@@ -585,6 +585,35 @@ fn with_typical_noise_and_intrusions_a_mover_crossing_ahead_while_the_robot_turn
 }
 
 #[test]
+fn with_typical_noise_and_glancing_walls_kept_a_maze_wall_outlasts_the_turn_at_its_end() {
+    // World 51 of `worlds/suites/maze.ron` (seed 1) with the typical noise profile and its
+    // record's seed. The robot maps a corridor's wall whole, its side sonars meeting it
+    // squarely, then turns at the wall's end: its cones sweep along the wall at a glancing
+    // angle, hear nothing (specular misses) and, as shipped, carve it free, so the plan turns
+    // back through it and the robot drives back along the corridor, more than twice the
+    // shortest way (601 s, 31.5 m for a 11.3 m way). With glancing walls kept
+    // (`EchoMapConfig::keep_glancing_walls`, opt-in: `worlds/controllers/robust-glancing-walls.ron`)
+    // those readings leave the wall be: 208 s, 12.7 m. Measured on the simulated world.
+    let world = generate::generate(&Kind::default_named("maze").unwrap(), 1, 51).unwrap();
+    let optimal = neurofuzzy_nav::planner::shortest_path(&world, &Default::default()).unwrap().length;
+    let (typical, seed) = (NoiseModel::typical(), 8148501213618631458);
+    let (o, _) = drive_noisy(Choice::named("robust"), &world, &typical, seed, 1200.0);
+    assert!(o.path_length_m > 2.0 * optimal, "as shipped: {} m for a {optimal} m way", o.path_length_m);
+    let kept = Choice {
+        config_file: Some(repo("worlds/controllers/robust-glancing-walls.ron")),
+        ..Choice::named("robust")
+    };
+    let (o, miss) = drive_noisy(kept, &world, &typical, seed, 1200.0);
+    assert!(o.reached && o.collisions == 0, "glancing walls kept: {}", o.summary());
+    assert!(miss <= world.reach_radius + 0.01, "ends {miss} m from the target");
+    assert!(
+        o.path_length_m < 1.3 * optimal,
+        "glancing walls kept: {} m for a {optimal} m way",
+        o.path_length_m
+    );
+}
+
+#[test]
 fn the_dropout_bridge_is_inert_with_exact_sensors() {
     let w = world("complex_static");
     let (_, a, _) = drive("robust", &w);
