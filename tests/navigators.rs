@@ -506,6 +506,19 @@ fn drive_noisy(
     (outcome, path.last().unwrap().distance(target))
 }
 
+/// The robust navigator with a shipped controller file of `worlds/controllers/`.
+fn robust_with(file: &str) -> Choice {
+    Choice { config_file: Some(repo(&format!("worlds/controllers/{file}"))), ..Choice::named("robust") }
+}
+
+/// [`drive_noisy`], asserting that the robot ended at the target (within its reach radius).
+fn reach_noisy(choice: Choice, world: &World, noise: &NoiseModel, seed: u64, time_limit: f64) -> Outcome {
+    let (o, miss) = drive_noisy(choice, world, noise, seed, time_limit);
+    assert!(o.reached, "{}", o.summary());
+    assert!(miss <= world.reach_radius + 0.01, "ends {miss} m from the target");
+    o
+}
+
 #[test]
 fn robust_gets_through_a_barn_world_with_typical_noise() {
     // BARN world 30 with the typical sonar and odometer errors (5 % missed echoes): the robust
@@ -575,13 +588,8 @@ fn with_typical_noise_and_intrusions_a_mover_crossing_ahead_while_the_robot_turn
     let (o, _) = drive_noisy(Choice::named("robust"), &world, &typical, seed, 400.0);
     let hit = o.contacts.first().and_then(|c| c.mover.filter(|_| matches!(c.with, ContactWith::Mover(_))));
     assert!(hit.is_some_and(|h| h.robot_motion == RobotMotion::Turning), "as shipped: {}", o.summary());
-    let intrusions = Choice {
-        config_file: Some(repo("worlds/controllers/robust-intrusions.ron")),
-        ..Choice::named("robust")
-    };
-    let (o, miss) = drive_noisy(intrusions, &world, &typical, seed, 400.0);
-    assert!(o.reached && o.collisions == 0, "with intrusions: {}", o.summary());
-    assert!(miss <= world.reach_radius + 0.01, "ends {miss} m from the target");
+    let o = reach_noisy(robust_with("robust-intrusions.ron"), &world, &typical, seed, 400.0);
+    assert!(o.collisions == 0, "with intrusions: {}", o.summary());
 }
 
 #[test]
@@ -599,13 +607,8 @@ fn with_typical_noise_and_glancing_walls_kept_a_maze_wall_outlasts_the_turn_at_i
     let (typical, seed) = (NoiseModel::typical(), 8148501213618631458);
     let (o, _) = drive_noisy(Choice::named("robust"), &world, &typical, seed, 1200.0);
     assert!(o.path_length_m > 2.0 * optimal, "as shipped: {} m for a {optimal} m way", o.path_length_m);
-    let kept = Choice {
-        config_file: Some(repo("worlds/controllers/robust-glancing-walls.ron")),
-        ..Choice::named("robust")
-    };
-    let (o, miss) = drive_noisy(kept, &world, &typical, seed, 1200.0);
-    assert!(o.reached && o.collisions == 0, "glancing walls kept: {}", o.summary());
-    assert!(miss <= world.reach_radius + 0.01, "ends {miss} m from the target");
+    let o = reach_noisy(robust_with("robust-glancing-walls.ron"), &world, &typical, seed, 1200.0);
+    assert!(o.collisions == 0, "glancing walls kept: {}", o.summary());
     assert!(
         o.path_length_m < 1.3 * optimal,
         "glancing walls kept: {} m for a {optimal} m way",
