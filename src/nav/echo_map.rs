@@ -120,11 +120,11 @@ impl EchoMap {
     /// mazes and the paper's worlds lost more than the mover fields gained.)
     ///
     /// With [`EchoMapConfig::keep_glancing_walls`], a settled cell on a wall whose direction its
-    /// neighbours show ([`EchoMap::wall_normal`]) instead loses nothing to a reading whose ray
-    /// meets that wall more than `incidence_deg` less half a cone from its normal (no ray of
-    /// the cone could have met it squarely enough to be heard), and the whole of it to a reading
-    /// meeting it squarely, which the wall would have echoed; `share` where the direction is
-    /// unknown (a lone cell, a corner).
+    /// neighbours show (the principal axis of the obstacle cells within 15 cm) instead loses
+    /// nothing to a reading whose ray meets that wall more than `incidence_deg` less half a
+    /// cone from its normal (no ray of the cone could have met it squarely enough to be heard),
+    /// and the whole of it to a reading meeting it squarely, which the wall would have echoed;
+    /// `share` where the direction is unknown (a lone cell, a corner).
     pub fn walls_may_go_unheard(&mut self, share: f32, incidence_deg: f64) {
         self.settled_miss_share = share.clamp(0.0, 1.0);
         self.unheard_beyond_cos = self.config.keep_glancing_walls.then(|| {
