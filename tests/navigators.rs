@@ -593,7 +593,7 @@ fn with_typical_noise_and_intrusions_a_mover_crossing_ahead_while_the_robot_turn
 }
 
 #[test]
-fn with_typical_noise_and_glancing_walls_kept_a_maze_wall_outlasts_the_turn_at_its_end() {
+fn with_typical_noise_and_glancing_walls_kept_maze_51_is_driven_near_its_shortest_way() {
     // World 51 of `worlds/suites/maze.ron` (seed 1) with the typical noise profile and its
     // record's seed. The robot maps a corridor's wall whole, its side sonars meeting it
     // squarely, then turns at the wall's end: its cones sweep along the wall at a glancing

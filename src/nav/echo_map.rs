@@ -120,11 +120,15 @@ impl EchoMap {
     /// mazes and the paper's worlds lost more than the mover fields gained.)
     ///
     /// With [`EchoMapConfig::keep_glancing_walls`], a settled cell on a wall whose direction its
-    /// neighbours show (the principal axis of the obstacle cells within 15 cm) instead loses
-    /// nothing to a reading whose ray meets that wall more than `incidence_deg` less half a
-    /// cone from its normal (no ray of the cone could have met it squarely enough to be heard),
-    /// and the whole of it to a reading meeting it squarely, which the wall would have echoed;
-    /// `share` where the direction is unknown (a lone cell, a corner).
+    /// neighbours show (the principal axis of the obstacle cells among the 7 × 7 around it)
+    /// instead loses nothing to a reading whose ray meets that wall more than `incidence_deg`
+    /// less half a cone from its normal, and the whole of it to a reading meeting it more
+    /// squarely, which the wall would have echoed; `share` where the direction is unknown (a
+    /// lone cell, a corner). The margin is a heuristic that errs on keeping walls: a flat wall
+    /// goes unheard for certain only where every ray of the cone meets it beyond
+    /// `incidence_deg` (the cell's ray beyond `incidence_deg` and a whole cone), so some of the
+    /// readings it leaves out could have heard the wall. The wall's direction is read from the
+    /// map as the sweep changes it (cells carved or marked earlier in the same sweep count).
     pub fn walls_may_go_unheard(&mut self, share: f32, incidence_deg: f64) {
         self.settled_miss_share = share.clamp(0.0, 1.0);
         self.unheard_beyond_cos = self.config.keep_glancing_walls.then(|| {
@@ -149,8 +153,8 @@ impl EchoMap {
     }
 
     /// The unit normal of the wall cell `k` lies on: across the principal axis of the obstacle
-    /// cells within 3 cells of it (15 cm), if there are at least 3 and they lie along a line
-    /// (the spread across the axis under a quarter of that along it).
+    /// cells among the 7 × 7 around it (the cell itself included), if there are at least 3 and
+    /// they lie along a line (their variance across the axis under a quarter of that along it).
     fn wall_normal(&self, k: usize) -> Option<Point> {
         const REACH: i64 = 3;
         let n = self.n as i64;
@@ -841,8 +845,10 @@ mod tests {
     #[test]
     fn a_wall_along_the_cones_is_kept_where_the_sonars_may_not_hear_it() {
         // A wall along the robot's way, 0.3 m to its left from 0.2 to 1.6 m ahead, then read
-        // past by the front sonar (2 m): its rays meet the wall more than 27.5° (40° less half
-        // a cone) from its normal, where a sonar with specular misses may not hear it.
+        // past: the front sonar at 2 m, the others at their maximum range (which carve their
+        // cones to 2.55 m). The front and left-front cones' rays meet the wall more than 27.5°
+        // (40° less half a cone) from its normal, where a sonar with specular misses may not
+        // hear it.
         let wall_cells = |unheard: bool| {
             let mut m = EchoMap::new(EchoMapConfig { keep_glancing_walls: true, ..EchoMapConfig::default() });
             if unheard {
