@@ -146,7 +146,7 @@ impl EchoMap {
         }
         let Some(unheard_beyond) = self.unheard_beyond_cos else { return self.settled_miss_share };
         match self.wall_normal(k) {
-            Some(n) if (ray.x * n.x + ray.y * n.y).abs() / ray.norm().max(1e-12) < unheard_beyond => 0.0,
+            Some(n) if ray.dot(n).abs() / ray.norm().max(1e-12) < unheard_beyond => 0.0,
             Some(_) => 1.0,
             None => self.settled_miss_share,
         }
@@ -793,7 +793,8 @@ mod tests {
         assert_eq!(m.obstacles().filter(|q| q.norm() <= 2.0).count(), near(&m));
     }
 
-    /// The centre of the default map's cell holding `p`.
+    /// The centre of the cell holding `p` (a small map's cells line up with the default map's:
+    /// both start a whole number of cells from the origin).
     fn centre_of(p: Point) -> Point {
         let m = EchoMap::new(EchoMapConfig { half_extent: 3.0, ..EchoMapConfig::default() });
         m.centre(m.index(p).unwrap())
