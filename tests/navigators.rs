@@ -593,25 +593,25 @@ fn with_typical_noise_and_intrusions_a_mover_crossing_ahead_while_the_robot_turn
 }
 
 #[test]
-fn with_typical_noise_and_glancing_walls_kept_maze_51_is_driven_near_its_shortest_way() {
+fn with_typical_noise_maze_51_is_driven_near_its_shortest_way_as_glancing_walls_are_kept() {
     // World 51 of `worlds/suites/maze.ron` (seed 1) with the typical noise profile and its
     // record's seed. The robot maps a corridor's wall whole, its side sonars meeting it
     // squarely, then turns at the wall's end: its cones sweep along the wall at a glancing
-    // angle, hear nothing (specular misses) and, as shipped, carve it free, so the plan turns
-    // back through it and the robot drives back along the corridor, more than twice the
-    // shortest way (601 s, 31.5 m for a 11.3 m way). With glancing walls kept
-    // (`EchoMapConfig::keep_glancing_walls`, opt-in: `worlds/controllers/robust-glancing-walls.ron`)
-    // those readings leave the wall be: 208 s, 12.7 m. Measured on the simulated world.
+    // angle and hear nothing (specular misses). As shipped the map keeps the wall against
+    // those readings (`EchoMapConfig::keep_glancing_walls`): 177 s, 12.3 m for an 11.3 m way.
+    // With glancing walls erased (`worlds/controllers/robust-glancing-walls-erased.ron`, the
+    // default up to 0.19.0) they carve it free, the plan turns back through it and the robot
+    // drives back along the corridor: 601 s, 31.5 m. Measured on the simulated world.
     let world = generate::generate(&Kind::default_named("maze").unwrap(), 1, 51).unwrap();
     let optimal = neurofuzzy_nav::planner::shortest_path(&world, &Default::default()).unwrap().length;
     let (typical, seed) = (NoiseModel::typical(), 8148501213618631458);
-    let (o, _) = drive_noisy(Choice::named("robust"), &world, &typical, seed, 1200.0);
-    assert!(o.path_length_m > 2.0 * optimal, "as shipped: {} m for a {optimal} m way", o.path_length_m);
-    let o = reach_noisy(robust_with("robust-glancing-walls.ron"), &world, &typical, seed, 1200.0);
-    assert!(o.collisions == 0, "glancing walls kept: {}", o.summary());
+    let o = reach_noisy(Choice::named("robust"), &world, &typical, seed, 1200.0);
+    assert!(o.collisions == 0, "as shipped: {}", o.summary());
+    assert!(o.path_length_m < 1.3 * optimal, "as shipped: {} m for a {optimal} m way", o.path_length_m);
+    let (o, _) = drive_noisy(robust_with("robust-glancing-walls-erased.ron"), &world, &typical, seed, 1200.0);
     assert!(
-        o.path_length_m < 1.3 * optimal,
-        "glancing walls kept: {} m for a {optimal} m way",
+        o.path_length_m > 2.0 * optimal,
+        "glancing walls erased: {} m for a {optimal} m way",
         o.path_length_m
     );
 }

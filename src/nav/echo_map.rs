@@ -40,7 +40,8 @@ pub struct EchoMapConfig {
     /// Where the sonars may not hear walls met at a glancing angle (their datasheet's specular
     /// misses), keep a settled wall cell against readings that meet its wall too obliquely to
     /// have heard it, and let one read through squarely go ([`EchoMap::walls_may_go_unheard`]).
-    /// Off by default: measured and not kept as the default (docs/noise.md).
+    /// On by default; `false` lets every settled cell take a share of each free reading
+    /// (measured both ways in docs/noise.md). Exact sensors' maps are the same either way.
     pub keep_glancing_walls: bool,
 }
 
@@ -56,7 +57,7 @@ impl Default for EchoMapConfig {
             occupied_above: 0.5,
             forget_after: 300.0,
             carve_range: MAX_RANGE,
-            keep_glancing_walls: false,
+            keep_glancing_walls: true,
         }
     }
 }
@@ -84,11 +85,24 @@ pub struct EchoMap {
     /// The cosine of the incidence (from a wall's normal) beyond which a reading may not hear
     /// the wall; `None` unless the sonars may not hear walls and the map keeps glancing walls.
     unheard_beyond_cos: Option<f64>,
+    /// Cells that echoed a ray no flat wall along their line returns (met beyond
+    /// [`NOT_FLAT_BEYOND_DEG`] from its normal): a cylinder's or a mover's echoes, which glancing
+    /// readings may carve. Allocated only where glancing walls are kept.
+    not_flat: Vec<bool>,
+    /// A sweep's evidence while glancing walls are kept, held back to the sweep's end, so that
+    /// every cell's wall is read from the map as it was before the sweep.
+    pending: Vec<(usize, f32)>,
 }
 
 /// Evidence of a few echoes (each adds `hit`, 1 by default): a cell heard this often is taken
 /// for a wall.
 pub const SETTLED: f32 = 2.0;
+
+/// A cell that echoed a ray meeting its line more than this from the line's normal holds no flat
+/// wall (degrees): the sonars' datasheet hears a flat wall only within 40° of its normal, and
+/// half a cone (12.5°) may lie between the ray to a cell and the ray that echoed; the rest is a
+/// margin for a line read from 7 × 7 cells.
+const NOT_FLAT_BEYOND_DEG: f64 = 70.0;
 
 impl EchoMap {
     /// An empty map around the odometry frame's origin.
@@ -107,6 +121,8 @@ impl EchoMap {
             now: 0.0,
             settled_miss_share: 1.0,
             unheard_beyond_cos: None,
+            not_flat: Vec::new(),
+            pending: Vec::new(),
         }
     }
 
@@ -124,17 +140,21 @@ impl EchoMap {
     /// instead loses nothing to a reading whose ray meets that wall more than `incidence_deg`
     /// less half a cone from its normal, and the whole of it to a reading meeting it more
     /// squarely, which the wall would have echoed; `share` where the direction is unknown (a
-    /// lone cell, a corner). The margin is a heuristic that errs on keeping walls: a flat wall
-    /// goes unheard for certain only where every ray of the cone meets it beyond
-    /// `incidence_deg` (the cell's ray beyond `incidence_deg` and a whole cone), so some of the
-    /// readings it leaves out could have heard the wall. The wall's direction is read from the
-    /// map as the sweep changes it (cells carved or marked earlier in the same sweep count).
+    /// lone cell, a corner) and where the cell once echoed a ray no flat wall along its line
+    /// returns (met more than 70° from the normal: a cylinder, which echoes at any angle). The margin is a heuristic that errs on keeping walls: a flat wall goes
+    /// unheard for certain only where every ray of the cone meets it beyond `incidence_deg`
+    /// (the cell's ray beyond `incidence_deg` and a whole cone), so some of the readings it
+    /// leaves out could have heard the wall. Every cell's line is read from the map as it was
+    /// before the sweep, the sweep's evidence taken in at its end.
     pub fn walls_may_go_unheard(&mut self, share: f32, incidence_deg: f64) {
         self.settled_miss_share = share.clamp(0.0, 1.0);
         self.unheard_beyond_cos = self.config.keep_glancing_walls.then(|| {
             let beyond = (incidence_deg - CONE_DEG / 2.0).clamp(0.0, 90.0);
             beyond.to_radians().cos()
         });
+        if self.unheard_beyond_cos.is_some() && self.not_flat.is_empty() {
+            self.not_flat = vec![false; self.n * self.n];
+        }
     }
 
     /// The share of a free reading's evidence cell `k` loses, the reading's ray from its sonar
@@ -145,10 +165,23 @@ impl EchoMap {
             return 1.0;
         }
         let Some(unheard_beyond) = self.unheard_beyond_cos else { return self.settled_miss_share };
+        if self.not_flat[k] {
+            return self.settled_miss_share;
+        }
         match self.wall_normal(k) {
             Some(n) if ray.dot(n).abs() / ray.norm().max(1e-12) < unheard_beyond => 0.0,
             Some(_) => 1.0,
             None => self.settled_miss_share,
+        }
+    }
+
+    /// Flags cell `k`, echoing along `ray`, as no flat wall if the ray meets its line beyond
+    /// [`NOT_FLAT_BEYOND_DEG`] from the normal.
+    fn note_echo(&mut self, k: usize, ray: Point) {
+        if let Some(n) = self.wall_normal(k)
+            && ray.dot(n).abs() / ray.norm().max(1e-12) < NOT_FLAT_BEYOND_DEG.to_radians().cos()
+        {
+            self.not_flat[k] = true;
         }
     }
 
@@ -336,6 +369,7 @@ impl EchoMap {
         }
         self.touched.clear();
         self.evidence.iter_mut().for_each(|e| *e = 0.0);
+        self.not_flat.iter_mut().for_each(|f| *f = false);
     }
 
     /// Puts an obstacle (full evidence) on every cell within `r` m of `p`.
@@ -375,6 +409,11 @@ impl EchoMap {
         let half = (CONE_DEG / 2.0).to_radians();
         let tan2 = half.tan().powi(2);
         let c = self.config.cell;
+        // Kept glancing walls read each cell's line before the sweep: read as the sweep marks
+        // cells, an echo arc crossing a row end-on hid the row's direction from the cells marked
+        // after its first ones, and a cell's fate hung on the order the sweep visits cells.
+        let deferred = self.unheard_beyond_cos.is_some();
+        let mut pending = std::mem::take(&mut self.pending);
         for (i, &d) in sonar.iter().enumerate() {
             let cone = Cone::of(pose, i, d, &self.config);
             let (ux, uy) = (cone.axis.cos(), cone.axis.sin());
@@ -417,12 +456,19 @@ impl EchoMap {
                     if let Some(e) = evidence
                         && let Some(k) = self.index(p)
                     {
-                        match e {
-                            Evidence::Echo => self.add(k, self.config.hit),
-                            Evidence::Free => {
-                                let share = self.miss_share(k, p - cone.origin);
-                                self.add(k, -self.config.miss * share)
+                        let delta = match e {
+                            Evidence::Echo => {
+                                if deferred {
+                                    self.note_echo(k, p - cone.origin);
+                                }
+                                self.config.hit
                             }
+                            Evidence::Free => -self.config.miss * self.miss_share(k, p - cone.origin),
+                        };
+                        if deferred {
+                            pending.push((k, delta));
+                        } else {
+                            self.add(k, delta);
                         }
                     }
                     x += c;
@@ -430,6 +476,11 @@ impl EchoMap {
                 y += c;
             }
         }
+        for &(k, delta) in &pending {
+            self.add(k, delta);
+        }
+        pending.clear();
+        self.pending = pending;
     }
 
     /// The map's obstacles inflated by `inflate` m, as a grid over the rectangle holding `a`
@@ -806,7 +857,7 @@ mod tests {
         // read past (1.5 m) until the map no longer holds it.
         let at = centre_of(sonar::mount(4) + Point::from_angle(sonar::axis(4)) * 0.5);
         let readings_past = |unheard: Option<f32>, heard: fn(&mut EchoMap, Point)| {
-            let mut m = EchoMap::new(EchoMapConfig { keep_glancing_walls: true, ..EchoMapConfig::default() });
+            let mut m = EchoMap::new(EchoMapConfig::default());
             if let Some(s) = unheard {
                 m.walls_may_go_unheard(s, 40.0);
             }
@@ -832,8 +883,8 @@ mod tests {
         let lone: fn(&mut EchoMap, Point) = |m, p| m.mark_obstacle(p, 0.0);
         assert_eq!(readings_past(None, lone), Some(7));
         assert_eq!(readings_past(Some(0.25), lone), Some(20));
-        // With glancing walls not kept (the default), every settled cell takes the quarter.
-        let mut m = EchoMap::new(EchoMapConfig::default());
+        // With glancing walls not kept, every settled cell takes the quarter.
+        let mut m = EchoMap::new(EchoMapConfig { keep_glancing_walls: false, ..EchoMapConfig::default() });
         m.walls_may_go_unheard(0.25, 40.0);
         wall(&mut m, at);
         let gone = (1..100).find(|&k| {
@@ -851,7 +902,7 @@ mod tests {
         // (40° less half a cone) from its normal, where a sonar with specular misses may not
         // hear it.
         let wall_cells = |unheard: bool| {
-            let mut m = EchoMap::new(EchoMapConfig { keep_glancing_walls: true, ..EchoMapConfig::default() });
+            let mut m = EchoMap::new(EchoMapConfig::default());
             if unheard {
                 m.walls_may_go_unheard(0.25, 40.0);
             }
@@ -882,5 +933,49 @@ mod tests {
         let mut m = EchoMap::new(EchoMapConfig::default());
         m.mark_obstacle(Point::new(1.0, 1.0), 0.1);
         assert_eq!(m.wall_normal(m.index(Point::new(1.0, 1.0)).unwrap()), None);
+    }
+
+    #[test]
+    fn a_row_that_echoes_a_ray_no_flat_wall_returns_is_not_kept_against_glancing_readings() {
+        // A row of settled cells 0.3 m to the left, 0.2 to 1.6 m ahead (a row of cylinders
+        // looks so in the map), and one sweep from a pose behind the row's end whose front cone,
+        // along the row, hears it 0.9 m ahead: its ray meets the row 87° from the row's normal,
+        // where no flat wall the sonars hear echoes (40° and half a cone). The echo's arc
+        // crosses the row end-on; its own cells must not hide the row's direction from the
+        // row's cells it marks (read as the sweep marks cells, the arc's cells below the row,
+        // marked first, did): the line is read from the map before the sweep.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        m.walls_may_go_unheard(0.25, 40.0);
+        let row: Vec<Point> = (0..=28).map(|k| centre_of(Point::new(0.2 + 0.05 * k as f64, 0.3))).collect();
+        for &p in &row {
+            m.mark_obstacle(p, 0.0);
+        }
+        let pose = OdomPose { position: Point::new(-0.5, 0.25), heading: 0.0 };
+        let d = 0.9;
+        let mut s = [MAX_RANGE; COUNT];
+        s[4] = d;
+        m.update(pose, &s, 0.0);
+        let cone = Cone::of(pose, 4, d, m.config());
+        let heard: Vec<Point> = row
+            .iter()
+            .copied()
+            .filter(|&p| cone.evidence(p, m.config.cell) == Some(Evidence::Echo))
+            .collect();
+        assert!(heard.len() >= 2, "the arc crosses the row: {heard:?}");
+        for &p in &row {
+            let flagged = m.not_flat[m.index(p).unwrap()];
+            assert_eq!(flagged, heard.contains(&p), "{p:?}");
+        }
+        // Then read past along the row, from where it lies ahead at a glancing angle: the cells
+        // it heard go at the quarter share (evidence 4 and the echo's 1 clamped to 4: 16 + 4
+        // readings), the rest of the row stays.
+        for k in 1..=40 {
+            let mut s = [MAX_RANGE; COUNT];
+            s[4] = 2.0;
+            m.update(OdomPose::default(), &s, 0.1 * k as f64);
+        }
+        for &p in &row {
+            assert_eq!(m.occupied(p), !heard.contains(&p), "{p:?}");
+        }
     }
 }
