@@ -169,7 +169,7 @@ impl EchoMap {
             return self.settled_miss_share;
         }
         match self.wall_normal(k) {
-            Some(n) if ray.dot(n).abs() / ray.norm().max(1e-12) < unheard_beyond => 0.0,
+            Some(n) if cos_from_normal(ray, n) < unheard_beyond => 0.0,
             Some(_) => 1.0,
             None => self.settled_miss_share,
         }
@@ -179,7 +179,7 @@ impl EchoMap {
     /// [`NOT_FLAT_BEYOND_DEG`] from the normal.
     fn note_echo(&mut self, k: usize, ray: Point) {
         if let Some(n) = self.wall_normal(k)
-            && ray.dot(n).abs() / ray.norm().max(1e-12) < NOT_FLAT_BEYOND_DEG.to_radians().cos()
+            && cos_from_normal(ray, n) < NOT_FLAT_BEYOND_DEG.to_radians().cos()
         {
             self.not_flat[k] = true;
         }
@@ -526,6 +526,12 @@ impl EchoMap {
         }
         grid
     }
+}
+
+/// The cosine of the angle at which `ray` meets a line of unit normal `n`, taken from the normal
+/// (1 head-on, 0 along the line).
+fn cos_from_normal(ray: Point, n: Point) -> f64 {
+    ray.dot(n).abs() / ray.norm().max(1e-12)
 }
 
 /// Relative and absolute slack of the cheap tests in [`EchoMap::update`], far above their
