@@ -86,8 +86,9 @@ pub struct EchoMap {
     /// the wall; `None` unless the sonars may not hear walls and the map keeps glancing walls.
     unheard_beyond_cos: Option<f64>,
     /// Cells that echoed a ray no flat wall along their line returns (met beyond
-    /// [`NOT_FLAT_BEYOND_DEG`] from its normal): a cylinder's or a mover's echoes, which glancing
-    /// readings may carve. Allocated only where glancing walls are kept.
+    /// [`NOT_FLAT_BEYOND_DEG`] from its normal): a cylinder's echoes, which glancing readings may
+    /// carve (a mover's arcs, met squarely, are not flagged). Allocated only where glancing walls
+    /// are kept.
     not_flat: Vec<bool>,
     /// A sweep's evidence while glancing walls are kept, held back to the sweep's end, so that
     /// every cell's wall is read from the map as it was before the sweep.
@@ -141,11 +142,12 @@ impl EchoMap {
     /// less half a cone from its normal, and the whole of it to a reading meeting it more
     /// squarely, which the wall would have echoed; `share` where the direction is unknown (a
     /// lone cell, a corner) and where the cell once echoed a ray no flat wall along its line
-    /// returns (met more than 70° from the normal: a cylinder, which echoes at any angle). The margin is a heuristic that errs on keeping walls: a flat wall goes
-    /// unheard for certain only where every ray of the cone meets it beyond `incidence_deg`
-    /// (the cell's ray beyond `incidence_deg` and a whole cone), so some of the readings it
-    /// leaves out could have heard the wall. Every cell's line is read from the map as it was
-    /// before the sweep, the sweep's evidence taken in at its end.
+    /// returns (met more than 70° from the normal: a cylinder, which echoes at any angle). The
+    /// margin is a heuristic that errs on keeping walls: a flat wall goes unheard for certain
+    /// only where every ray of the cone meets it beyond `incidence_deg` (the cell's ray beyond
+    /// `incidence_deg` and a whole cone), so some of the readings it leaves out could have
+    /// heard the wall. Every cell's line is read from the map as it was before the sweep, the
+    /// sweep's evidence taken in at its end.
     pub fn walls_may_go_unheard(&mut self, share: f32, incidence_deg: f64) {
         self.settled_miss_share = share.clamp(0.0, 1.0);
         self.unheard_beyond_cos = self.config.keep_glancing_walls.then(|| {
