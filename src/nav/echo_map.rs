@@ -351,15 +351,23 @@ impl EchoMap {
         let c = self.config.cell;
         let reach = (r / c).ceil() as i64;
         let n = self.n as i64;
-        let centre = self.index(p).map(|k| ((k % self.n) as i64, (k / self.n) as i64));
-        (-reach..=reach)
-            .flat_map(move |dj| (-reach..=reach).map(move |di| (di, dj)))
-            .filter_map(move |(di, dj)| {
-                let (ci, cj) = centre?;
-                let (i, j) = (ci + di, cj + dj);
-                (i >= 0 && j >= 0 && i < n && j < n).then_some((j * n + i) as usize)
-            })
-            .filter(move |&k| self.current(k) > self.config.occupied_above)
+        // The square's rows and columns clipped to the map (none when `p` is off it), row by row
+        // from below: the order of the offsets −reach..=reach.
+        let (rows, cols) = match self.index(p) {
+            Some(k) => {
+                let (ci, cj) = ((k % self.n) as i64, (k / self.n) as i64);
+                (
+                    (cj - reach).max(0)..(cj + reach).min(n - 1) + 1,
+                    (ci - reach).max(0)..(ci + reach).min(n - 1) + 1,
+                )
+            }
+            None => (0..0, 0..0),
+        };
+        let occupied = self.config.occupied_above;
+        rows.flat_map(move |j| cols.clone().map(move |i| (j * n + i) as usize))
+            // The raw evidence first: a cell at or below the level is no obstacle unless a
+            // forgotten cell's 0 counts as one (a level below 0), so most cells skip the clock.
+            .filter(move |&k| (self.evidence[k] > occupied || 0.0 > occupied) && self.current(k) > occupied)
             .map(move |k| self.centre(k))
             .filter(move |q| q.distance(p) <= r)
     }
