@@ -226,10 +226,21 @@ impl EchoMap {
     }
 
     fn index(&self, p: Point) -> Option<usize> {
-        let i = ((p.x - self.origin.x) / self.config.cell).floor();
-        let j = ((p.y - self.origin.y) / self.config.cell).floor();
-        (i >= 0.0 && j >= 0.0 && (i as usize) < self.n && (j as usize) < self.n)
-            .then(|| j as usize * self.n + i as usize)
+        Some(self.row(p.y)? + self.column(p.x)?)
+    }
+
+    /// The column of the cells holding `x`, if on the map. No floor needed: a coordinate is at
+    /// least 0 exactly when its floor is, and from there the cast's truncation is the floor.
+    fn column(&self, x: f64) -> Option<usize> {
+        let i = (x - self.origin.x) / self.config.cell;
+        (i >= 0.0 && (i as usize) < self.n).then_some(i as usize)
+    }
+
+    /// The index of the first cell of the row holding `y`, if on the map (the sweep takes it
+    /// once per row).
+    fn row(&self, y: f64) -> Option<usize> {
+        let j = (y - self.origin.y) / self.config.cell;
+        (j >= 0.0 && (j as usize) < self.n).then(|| j as usize * self.n)
     }
 
     fn centre(&self, k: usize) -> Point {
@@ -440,10 +451,20 @@ impl EchoMap {
             for p in corners {
                 (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(p.x), lo.y.min(p.y), hi.x.max(p.x), hi.y.max(p.y));
             }
+            let span = (!exact).then(|| RowSpan::of(&cone, d, c)).flatten();
             let mut y = lo.y.div_euclid(c) * c + c / 2.0;
             while y <= hi.y {
+                let (skip_below, skip_above) =
+                    span.as_ref().map_or((f64::NEG_INFINITY, f64::INFINITY), |s| s.row(y - cone.origin.y));
+                let row = self.row(y);
                 let mut x = lo.x.div_euclid(c) * c + c / 2.0;
                 while x <= hi.x {
+                    // Outside the row's span no test can find evidence; `x` still steps through
+                    // every cell, so the cells tested have the same centres, to the last bit.
+                    if x < skip_below || x > skip_above {
+                        x += c;
+                        continue;
+                    }
                     let p = Point::new(x, y);
                     let (vx, vy) = (p.x - cone.origin.x, p.y - cone.origin.y);
                     let r2 = vx * vx + vy * vy;
@@ -464,7 +485,7 @@ impl EchoMap {
                         None
                     };
                     if let Some(e) = evidence
-                        && let Some(k) = self.index(p)
+                        && let Some(k) = row.and_then(|r| Some(r + self.column(x)?))
                     {
                         let delta = match e {
                             Evidence::Echo => {
@@ -542,6 +563,62 @@ impl EchoMap {
 /// (1 head-on, 0 along the line).
 fn cos_from_normal(ray: Point, n: Point) -> f64 {
     ray.dot(n).abs() / ray.norm().max(1e-12)
+}
+
+/// The part of each row of a cone's bounding box where a cell can take evidence: a wedge round
+/// the cone's axis, as wide as the widest test (the free half cone, or the echo's arc widened by
+/// the angle half a cell spans at the band's nearest range) and a degree more, within the
+/// sweep's reach and a cell; rows within a cell of the sensor are taken whole. Diagonal cones
+/// fill half their box or less, and each cell outside the wedge cost the cheap tests.
+struct RowSpan {
+    origin_x: f64,
+    /// The wedge's edges, clockwise and counter-clockwise of the axis.
+    edges: [Point; 2],
+    reach: f64,
+    cell: f64,
+}
+
+impl RowSpan {
+    fn of(cone: &Cone, d: f64, c: f64) -> Option<Self> {
+        let half = (CONE_DEG / 2.0).to_radians();
+        // `Cone::evidence`'s echo test: the arc and the angle of half a cell at range r, for r
+        // no nearer than the band's inner edge and no less than a cell.
+        let widen = if cone.echo { (0.5 * c / (d - c * 0.75).max(c)).atan() } else { 0.0 };
+        let a = half.max(cone.arc + widen) + 1f64.to_radians();
+        // Two half-planes make the wedge only while it is narrower than a half-turn.
+        (a < 80f64.to_radians()).then(|| RowSpan {
+            origin_x: cone.origin.x,
+            edges: [Point::from_angle(cone.axis - a), Point::from_angle(cone.axis + a)],
+            reach: cone.reach + c,
+            cell: c,
+        })
+    }
+
+    /// The x range of the row `vy` m above the sensor outside which no cell takes evidence.
+    fn row(&self, vy: f64) -> (f64, f64) {
+        if vy.abs() <= self.cell {
+            return (f64::NEG_INFINITY, f64::INFINITY);
+        }
+        let w2 = self.reach * self.reach - vy * vy;
+        if w2 < 0.0 {
+            return (f64::INFINITY, f64::NEG_INFINITY);
+        }
+        let (mut lo, mut hi) = (-w2.sqrt(), w2.sqrt());
+        // Left of the clockwise edge, right of the counter-clockwise one: s·(e × v) ≥ 0.
+        for (e, s) in [(self.edges[0], 1.0), (self.edges[1], -1.0)] {
+            let (k, bound) = (s * e.y, s * e.x * vy);
+            if k > 0.0 {
+                hi = hi.min(bound / k);
+            } else if k < 0.0 {
+                lo = lo.max(bound / k);
+            } else if bound < 0.0 {
+                return (f64::INFINITY, f64::NEG_INFINITY);
+            }
+        }
+        // Half a cell of room for rounding.
+        let room = self.cell / 2.0;
+        (self.origin_x + lo - room, self.origin_x + hi + room)
+    }
 }
 
 /// Relative and absolute slack of the cheap tests in [`EchoMap::update`], far above their
