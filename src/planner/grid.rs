@@ -183,19 +183,22 @@ impl OccupancyGrid {
     /// shortest (space beyond the grid counts as free), and the plan's length includes that
     /// line.
     pub fn search(mut self, start: Point, target: Point, radius: f64) -> Result<Plan, PlanError> {
-        self.search_with(&mut SearchScratch::default(), start, target, radius)
+        self.search_with(&mut SearchScratch::default(), start, target, radius, 1.0)
     }
 
     /// [`OccupancyGrid::search`] on this grid (left as it was), with the search's bookkeeping in
     /// `scratch`: a navigator that plans every second reuses it instead of allocating and
     /// clearing four arrays of the grid's size for each plan (most of a plan's cost when the
-    /// way is short and the grid large).
+    /// way is short and the grid large). The heuristic is multiplied by `weight` (weighted A*):
+    /// above 1 the search expands far fewer cells and may return a way longer than the shortest,
+    /// by up to about that factor; 1 is Lazy Theta*'s own search, bit for bit.
     pub fn search_with(
         &mut self,
         scratch: &mut SearchScratch,
         start: Point,
         target: Point,
         radius: f64,
+        weight: f64,
     ) -> Result<Plan, PlanError> {
         let (si, sj) = self.cell_floor(start.x, start.y);
         let start_cell = sj * self.nx + si;
@@ -203,7 +206,7 @@ impl OccupancyGrid {
         // still be a little too close. The start itself is where the path begins.
         let was_blocked = std::mem::replace(&mut self.blocked[start_cell], false);
         scratch.walls.fill(self);
-        let plan = self.lazy_theta(scratch, start_cell, start, target, radius);
+        let plan = self.lazy_theta(scratch, start_cell, start, target, radius, weight);
         self.blocked[start_cell] = was_blocked;
         plan
     }
@@ -215,6 +218,7 @@ impl OccupancyGrid {
         start: Point,
         target: Point,
         radius: f64,
+        weight: f64,
     ) -> Result<Plan, PlanError> {
         let n = self.nx * self.ny;
         scratch.reset(n + 1);
@@ -225,7 +229,8 @@ impl OccupancyGrid {
         ys.extend((0..self.ny).map(|y| self.origin.y + (y as f64 + 0.5) * self.res));
         // Node n is the start point itself; nodes below n are cells.
         let pos = |k: usize| if k == n { start } else { self.centre(k) };
-        let h = |p: Point| (p.distance(target) - radius).max(0.0);
+        // (A weight of 1 multiplies exactly: the unweighted keys to the last bit.)
+        let h = |p: Point| weight * (p.distance(target) - radius).max(0.0);
         let s = scratch;
         s.set(n, 0.0, usize::MAX);
         s.set(start_cell, start.distance(self.centre(start_cell)), n);
@@ -261,6 +266,7 @@ impl OccupancyGrid {
                 s.set(c, best_g, best);
             }
             s.close(c);
+            s.expanded += 1;
             if at_goal(c, here) {
                 return Ok(self.trace(c, |k| s.parent(k), n, start, target, radius, beyond));
             }
@@ -419,6 +425,8 @@ pub(crate) struct SearchScratch {
     /// The search that last set the node's cost (closed: the negated search).
     stamp: Vec<i64>,
     search: i64,
+    /// Cells the latest search expanded.
+    expanded: usize,
     open: BinaryHeap<Open>,
     /// The searched grid in its blocked border, for the line-of-sight tests.
     walls: Walls,
@@ -461,7 +469,12 @@ impl SearchScratch {
             self.stamp.resize(nodes, 0);
         }
         self.search += 1;
+        self.expanded = 0;
         self.open.clear();
+    }
+    /// How many cells the latest search expanded.
+    pub(crate) fn expanded(&self) -> usize {
+        self.expanded
     }
     fn fresh(&self, k: usize) -> bool {
         self.stamp[k] == self.search || self.stamp[k] == -self.search
@@ -658,7 +671,7 @@ mod tests {
             // The start's cell blocked: the search frees it for itself, and only for itself.
             let start_cell = 15 * 40 + 5;
             grid.blocked[start_cell] = true;
-            let reused = grid.search_with(&mut scratch, a, b, 0.2).unwrap();
+            let reused = grid.search_with(&mut scratch, a, b, 0.2, 1.0).unwrap();
             assert_eq!(reused, fresh);
             assert!(grid.blocked[start_cell]);
             // Round the wall's end: up for the gap at the top, down for the one at the bottom.
@@ -667,7 +680,7 @@ mod tests {
         }
         let mut closed = walled(true);
         (26..30).for_each(|j| closed.blocked[j * 40 + 20] = true);
-        assert_eq!(closed.search_with(&mut scratch, a, b, 0.2), Err(PlanError::NoPath));
+        assert_eq!(closed.search_with(&mut scratch, a, b, 0.2, 1.0), Err(PlanError::NoPath));
     }
 
     #[test]
@@ -696,5 +709,55 @@ mod tests {
         // A target on the grid is still reached inside it.
         let inside = walled(true).search(a, Point::new(3.5, 1.5), 0.2).unwrap();
         assert!(inside.points.last().unwrap().distance(Point::new(3.5, 1.5)) <= 0.2 + 1e-9);
+    }
+
+    #[test]
+    fn a_weighted_heuristic_expands_fewer_cells_for_a_way_within_its_weight() {
+        // A 10 × 8 m grid of 5 cm cells with scattered blocks (a fixed LCG) and a wall across
+        // the straight line: as the route meets a wall the sonars found on its way; then the same
+        // with the wall run across the whole grid but for a door at its far end.
+        let field = |door_only: bool| {
+            let mut g = OccupancyGrid::new(Point::new(0.0, 0.0), 0.05, 200, 160);
+            for j in 0..160 {
+                let wall = if door_only { !(140..150).contains(&j) } else { (10..90).contains(&j) };
+                if wall {
+                    g.blocked[j * 200 + 100] = true;
+                }
+            }
+            let mut x = 12345u64;
+            for _ in 0..400 {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let (i, j) = ((x >> 33) as usize % 198 + 1, (x >> 13) as usize % 158 + 1);
+                if i.abs_diff(100) > 3 && !(i < 30 && j.abs_diff(40) < 5) {
+                    g.blocked[j * 200 + i] = true;
+                }
+            }
+            g
+        };
+        let (a, b) = (Point::new(0.5, 2.0), Point::new(9.5, 2.0));
+        let mut scratch = SearchScratch::default();
+        for door_only in [false, true] {
+            let mut g = field(door_only);
+            let plain = g.search_with(&mut scratch, a, b, 0.1, 1.0).unwrap();
+            let plain_expanded = scratch.expanded();
+            // Weight 1 is the unweighted search, bit for bit.
+            assert_eq!(plain, g.clone().search(a, b, 0.1).unwrap());
+            for w in [1.2, 1.5] {
+                let weighted = g.search_with(&mut scratch, a, b, 0.1, w).unwrap();
+                assert!(weighted.length <= w * plain.length, "{} against {}", weighted.length, plain.length);
+                // Round the wall, or through the door, on free cells only.
+                let round = |p: &Point| if door_only { p.y > 7.0 } else { p.y < 0.55 || p.y > 4.45 };
+                assert!(weighted.points.iter().any(round), "{:?}", weighted.points);
+                assert!(weighted.points.iter().all(|&p| !g.blocked_at(p)), "{:?}", weighted.points);
+                // Fewer cells expanded: less than half where a wall is met on the way; where the
+                // only door is far off the line, the room before it is searched either way.
+                let bound = if door_only { plain_expanded } else { plain_expanded / 2 };
+                assert!(
+                    scratch.expanded() < bound,
+                    "weight {w}: {} cells against {plain_expanded}",
+                    scratch.expanded()
+                );
+            }
+        }
     }
 }
