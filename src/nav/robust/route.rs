@@ -54,6 +54,12 @@ pub struct RouteConfig {
     pub narrow_margin: Option<f64>,
     /// The narrow way is taken when the usual one is longer by more than this, m, or missing.
     pub narrow_detour: f64,
+    /// The weight of the search's heuristic (weighted A*): above 1 a plan expands far fewer
+    /// cells, for a way up to about that factor longer than the shortest on the map; 1 is
+    /// Lazy Theta*'s own search. The map is optimistic (unknown space is free) and the way is
+    /// planned anew as echoes land on it, so a way a little longer than the map's shortest costs
+    /// little of the path driven (docs/speed.md).
+    pub heuristic_weight: f64,
 }
 
 impl Default for RouteConfig {
@@ -67,6 +73,7 @@ impl Default for RouteConfig {
             goal_radius: 0.1,
             narrow_margin: Some(-0.02),
             narrow_detour: 1.0,
+            heuristic_weight: 1.0,
         }
     }
 }
@@ -97,6 +104,8 @@ pub struct Route {
     pub failures: u64,
     /// Plans that took the narrow way.
     pub narrow: u64,
+    /// Cells the searches expanded, over every plan (usual and narrow): what planning costs.
+    pub expanded: u64,
     /// The point steered for this period.
     goal: Option<Point>,
 }
@@ -217,7 +226,9 @@ impl Route {
         let start = if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
         let radius = self.goal_radius(map);
         let way = start.and_then(|s| {
-            let plan = grid.search_with(&mut self.scratch, s, target, radius).ok()?;
+            let plan = grid.search_with(&mut self.scratch, s, target, radius, self.config.heuristic_weight);
+            self.expanded += self.scratch.expanded() as u64;
+            let plan = plan.ok()?;
             Some(if s == here {
                 Way { points: plan.points, length: plan.length }
             } else {
@@ -268,7 +279,10 @@ impl Strategy for Route {
     fn report(&self, out: &mut Vec<(&'static str, String)>) {
         out.push((
             "route plans",
-            format!("{} ({} without a way, {} narrow)", self.plans, self.failures, self.narrow),
+            format!(
+                "{} ({} without a way, {} narrow; {} cells expanded)",
+                self.plans, self.failures, self.narrow, self.expanded
+            ),
         ));
     }
     fn beliefs(&self, b: &mut Beliefs) {
