@@ -115,18 +115,31 @@ pub const NEEDS: [(&str, &str, &str); 3] = [
     ("graze", "retreat", "it backs along the trail the retreat keeps"),
 ];
 
-/// Settings whose strategies do not fit together.
+/// Settings the robust navigator cannot run with.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "the robust navigator's `{strategy}` needs `{needs}` ({why}): switch `{needs}` on or `{strategy}` off"
-)]
-pub struct ConfigError {
-    /// The strategy switched on.
-    pub strategy: &'static str,
-    /// The strategy it needs, switched off.
-    pub needs: &'static str,
-    /// What it needs it for.
-    pub why: &'static str,
+pub enum ConfigError {
+    /// Strategies that do not fit together.
+    #[error(
+        "the robust navigator's `{strategy}` needs `{needs}` ({why}): switch `{needs}` on or `{strategy}` off"
+    )]
+    Needs {
+        /// The strategy switched on.
+        strategy: &'static str,
+        /// The strategy it needs, switched off.
+        needs: &'static str,
+        /// What it needs it for.
+        why: &'static str,
+    },
+    /// A setting out of its range.
+    #[error("the robust navigator's `{setting}` is {value}: it must {must}")]
+    OutOfRange {
+        /// The setting, as a path in the settings file.
+        setting: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        must: &'static str,
+    },
 }
 
 impl RobustConfig {
@@ -145,11 +158,23 @@ impl RobustConfig {
         }
     }
 
-    /// Whether every strategy switched on has what it needs ([`NEEDS`]).
+    /// Whether every strategy switched on has what it needs ([`NEEDS`]), and the settings
+    /// checked for range are in theirs.
     pub fn check(&self) -> Result<(), ConfigError> {
-        match NEEDS.iter().find(|(s, needs, _)| self.is_on(s) && !self.is_on(needs)) {
-            Some(&(strategy, needs, why)) => Err(ConfigError { strategy, needs, why }),
-            None => Ok(()),
+        if let Some(&(strategy, needs, why)) =
+            NEEDS.iter().find(|(s, needs, _)| self.is_on(s) && !self.is_on(needs))
+        {
+            return Err(ConfigError::Needs { strategy, needs, why });
+        }
+        // A weight of 0 or less, or not a number, would order the search's open list by nothing
+        // that leads to the target.
+        match self.route.map(|r| r.heuristic_weight) {
+            Some(w) if !(w.is_finite() && w > 0.0) => Err(ConfigError::OutOfRange {
+                setting: "route.heuristic_weight",
+                value: w,
+                must: "be a finite number above 0 (1: the unweighted search)",
+            }),
+            _ => Ok(()),
         }
     }
 
@@ -476,6 +501,35 @@ mod tests {
     use crate::robot::{Odometry, Sensors, SonarGroups, TargetReading, WheelCommand};
     use crate::telemetry::Telemetry;
 
+    #[test]
+    fn a_heuristic_weight_of_0_or_below_is_refused_in_the_file_and_in_code() {
+        // In a file: at its line and column.
+        let path = std::path::Path::new("robust.ron");
+        let e =
+            crate::ron_file::from_str::<RobustConfig>("(\n  route: Some((heuristic_weight: -1.0)),\n)", path)
+                .unwrap_err();
+        assert_eq!((e.line, e.column), (2, 34), "{e}");
+        assert!(e.message.contains("greater than 0"), "{e}");
+        let ok: RobustConfig =
+            crate::ron_file::from_str("(route: Some((heuristic_weight: 1.5)))", path).unwrap();
+        assert_eq!(ok.route.unwrap().heuristic_weight, 1.5);
+        // Built in code: by the check the navigator runs.
+        for w in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let config = RobustConfig {
+                route: Some(RouteConfig { heuristic_weight: w, ..RouteConfig::default() }),
+                ..RobustConfig::default()
+            };
+            assert!(
+                matches!(
+                    config.check(),
+                    Err(ConfigError::OutOfRange { setting: "route.heuristic_weight", .. })
+                ),
+                "{w}"
+            );
+        }
+        assert_eq!(RobustConfig::default().check(), Ok(()));
+    }
+
     fn names(n: &RobustNavigator) -> Vec<&'static str> {
         n.strategies().map(|s| s.name()).collect()
     }
@@ -506,16 +560,16 @@ mod tests {
     fn a_strategy_without_what_it_needs_is_refused_and_without_switches_off_what_needs_it() {
         let c = RobustConfig { approach: None, ..RobustConfig::default() };
         let e = RobustNavigator::new(Controller::default(), c).err().expect("refused");
-        assert_eq!((e.strategy, e.needs), ("retreat", "approach"));
+        assert!(matches!(e, ConfigError::Needs { strategy: "retreat", needs: "approach", .. }), "{e}");
         assert_eq!(
             e.to_string(),
             "the robust navigator's `retreat` needs `approach` (it backs away from what the approach sees \
              closing in): switch `approach` on or `retreat` off"
         );
         let c = RobustConfig { retreat: None, ..RobustConfig::default() };
-        assert_eq!(c.check().unwrap_err().strategy, "graze");
+        assert!(matches!(c.check(), Err(ConfigError::Needs { strategy: "graze", .. })));
         let c = RobustConfig { route: None, ..RobustConfig::default() };
-        assert_eq!(c.check().unwrap_err().strategy, "pursuit");
+        assert!(matches!(c.check(), Err(ConfigError::Needs { strategy: "pursuit", .. })));
         // Switching off what another needs switches that off too, down the chain.
         let c = RobustConfig::default().without("approach").unwrap();
         assert!(c.approach.is_none() && c.retreat.is_none() && c.graze.is_none() && c.guard.is_some());

@@ -58,7 +58,8 @@ pub struct RouteConfig {
     /// cells, for a way up to about that factor longer than the shortest on the map; 1 is
     /// Lazy Theta*'s own search. The map is optimistic (unknown space is free) and the way is
     /// planned anew as echoes land on it, so a way a little longer than the map's shortest costs
-    /// little of the path driven (docs/speed.md).
+    /// little of the path driven (docs/speed.md). A finite number above 0.
+    #[serde(deserialize_with = "positive")]
     pub heuristic_weight: f64,
 }
 
@@ -76,6 +77,11 @@ impl Default for RouteConfig {
             heuristic_weight: 1.0,
         }
     }
+}
+
+/// A setting that must be finite and above 0, rejected where the file gives it.
+fn positive<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    crate::ron_file::Positive::deserialize(d).map(|p| p.0)
 }
 
 /// A planned way: from the robot's position into the goal disc, odometry frame.
