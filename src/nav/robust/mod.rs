@@ -169,7 +169,7 @@ impl RobustConfig {
         // A weight of 0 or less, or not a number, would order the search's open list by nothing
         // that leads to the target.
         match self.route.map(|r| r.heuristic_weight) {
-            Some(w) if !(w.is_finite() && w > 0.0) => Err(ConfigError::OutOfRange {
+            Some(w) if crate::ron_file::Positive::check(w).is_err() => Err(ConfigError::OutOfRange {
                 setting: "route.heuristic_weight",
                 value: w,
                 must: "be a finite number above 0 (1: the unweighted search)",
