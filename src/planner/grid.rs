@@ -200,17 +200,35 @@ impl OccupancyGrid {
         radius: f64,
         weight: f64,
     ) -> Result<Plan, PlanError> {
+        self.search_informed(scratch, start, target, radius, weight, |_| 0.0)
+    }
+
+    /// [`OccupancyGrid::search_with`] with `prior`, a lower bound of a point's distance to the
+    /// disc known from elsewhere (what earlier searches to the same goal found: Adaptive A*),
+    /// taken where it exceeds the straight line. Where it is 0 the search is `search_with`'s bit
+    /// for bit. After a search that reached the disc on the grid, [`SearchScratch::learned`]
+    /// gives what it found of the distances.
+    pub fn search_informed(
+        &mut self,
+        scratch: &mut SearchScratch,
+        start: Point,
+        target: Point,
+        radius: f64,
+        weight: f64,
+        prior: impl Fn(Point) -> f64,
+    ) -> Result<Plan, PlanError> {
         let (si, sj) = self.cell_floor(start.x, start.y);
         let start_cell = sj * self.nx + si;
         // The robot's start is valid (clear of obstacles by its radius); its cell's centre may
         // still be a little too close. The start itself is where the path begins.
         let was_blocked = std::mem::replace(&mut self.blocked[start_cell], false);
         scratch.walls.fill(self);
-        let plan = self.lazy_theta(scratch, start_cell, start, target, radius, weight);
+        let plan = self.lazy_theta(scratch, start_cell, start, target, radius, weight, prior);
         self.blocked[start_cell] = was_blocked;
         plan
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn lazy_theta(
         &self,
         scratch: &mut SearchScratch,
@@ -219,6 +237,7 @@ impl OccupancyGrid {
         target: Point,
         radius: f64,
         weight: f64,
+        prior: impl Fn(Point) -> f64,
     ) -> Result<Plan, PlanError> {
         let n = self.nx * self.ny;
         scratch.reset(n + 1);
@@ -229,8 +248,12 @@ impl OccupancyGrid {
         ys.extend((0..self.ny).map(|y| self.origin.y + (y as f64 + 0.5) * self.res));
         // Node n is the start point itself; nodes below n are cells.
         let pos = |k: usize| if k == n { start } else { self.centre(k) };
-        // (A weight of 1 multiplies exactly: the unweighted keys to the last bit.)
-        let h = |p: Point| weight * (p.distance(target) - radius).max(0.0);
+        // (A weight of 1 multiplies exactly, and a prior not above the straight line leaves it
+        // as it is: the plain keys to the last bit.)
+        let h = |p: Point| {
+            let (line, known) = ((p.distance(target) - radius).max(0.0), prior(p));
+            weight * if known > line { known } else { line }
+        };
         let s = scratch;
         s.set(n, 0.0, usize::MAX);
         s.set(start_cell, start.distance(self.centre(start_cell)), n);
@@ -268,6 +291,7 @@ impl OccupancyGrid {
             s.close(c);
             s.expanded += 1;
             if at_goal(c, here) {
+                s.goal = (!beyond).then(|| s.g(c));
                 return Ok(self.trace(c, |k| s.parent(k), n, start, target, radius, beyond));
             }
             let p = s.parent(c);
@@ -425,6 +449,10 @@ pub(crate) struct SearchScratch {
     /// The search that last set the node's cost (closed: the negated search).
     stamp: Vec<i64>,
     search: i64,
+    /// Cells the latest search expanded, in the order it closed them.
+    closed_cells: Vec<usize>,
+    /// The cost of the latest search's goal cell, when it reached the disc on the grid.
+    goal: Option<f64>,
     /// Cells the latest search expanded.
     expanded: usize,
     open: BinaryHeap<Open>,
@@ -471,6 +499,18 @@ impl SearchScratch {
         self.search += 1;
         self.expanded = 0;
         self.open.clear();
+        self.closed_cells.clear();
+        self.goal = None;
+    }
+    /// What the latest search found of its cells' distances to the disc, if it reached the disc
+    /// on the grid: each expanded cell with the way's cost less the cell's own from the start.
+    /// A lower bound of the cell's distance wherever the way found is the shortest and the
+    /// cell's cost is its shortest (A*'s: both hold for an exact search, up to the any-angle
+    /// costs' few per cent): a later search to the same disc, from anywhere, on a grid whose
+    /// obstacles only grew, may take it as its `prior`.
+    pub(crate) fn learned(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let goal = self.goal;
+        goal.into_iter().flat_map(move |f| self.closed_cells.iter().map(move |&k| (k, f - self.g[k])))
     }
     /// How many cells the latest search expanded.
     pub(crate) fn expanded(&self) -> usize {
@@ -497,6 +537,7 @@ impl SearchScratch {
     /// Closes a node of this search (every node closed was set first: it came off the open list).
     fn close(&mut self, k: usize) {
         self.stamp[k] = -self.search;
+        self.closed_cells.push(k);
     }
 }
 
@@ -759,5 +800,68 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn distances_learned_by_a_search_send_the_next_one_from_nearby_straight_to_the_door() {
+        // A room whose only door is behind the robot: 6 × 4 m of 5 cm cells, walled on its four
+        // sides, the target beyond the right wall, the door in the left wall's upper end.
+        let mut g = OccupancyGrid::new(Point::new(0.0, 0.0), 0.05, 200, 100);
+        for j in 5..=95 {
+            g.blocked[j * 200 + 150] = true;
+            if !(80..90).contains(&j) {
+                g.blocked[j * 200 + 30] = true;
+            }
+        }
+        for i in 30..=150 {
+            g.blocked[5 * 200 + i] = true;
+            g.blocked[95 * 200 + i] = true;
+        }
+        let (a, b) = (Point::new(6.0, 2.5), Point::new(8.5, 2.5));
+        let mut scratch = SearchScratch::default();
+        let first = g.search_with(&mut scratch, a, b, 0.1, 1.0).unwrap();
+        let first_expanded = scratch.expanded();
+        let learned: Vec<(Point, f64)> = scratch.learned().map(|(k, d)| (g.centre(k), d)).collect();
+        assert_eq!(learned.len(), first_expanded);
+        // Each learned distance is about the straight line's or more (a cell is expanded when
+        // its way plus the straight line on is no longer than the way found), and at most the
+        // way's.
+        for &(p, d) in &learned {
+            assert!(d >= (p.distance(b) - 0.1).max(0.0) - 0.05, "{p:?}: {d}");
+            assert!(d <= first.length + 1e-9);
+        }
+        // No prior: the plain search, bit for bit.
+        assert_eq!(g.search_informed(&mut scratch, a, b, 0.1, 1.0, |_| 0.0).unwrap(), first);
+        // From 0.3 m further along, with what the first search learned: the same way round
+        // through the door, expanding about 60 % of the cells. Not fewer: the learned values
+        // are exact from the first start, so every cell the start moved towards ties with the
+        // way found (Adaptive A* with a moving start; a tie-break on the larger cost would cut
+        // them, and would change the plain search's plans).
+        let nearest = |p: Point| {
+            learned.iter().filter(|(q, _)| q.distance(p) < 0.026).map(|&(_, d)| d).fold(0.0, f64::max)
+        };
+        let a2 = Point::new(5.7, 2.6);
+        let plain = g.search_with(&mut scratch, a2, b, 0.1, 1.0).unwrap();
+        let plain_expanded = scratch.expanded();
+        let informed = g.search_informed(&mut scratch, a2, b, 0.1, 1.0, nearest).unwrap();
+        assert!(
+            informed.points.iter().any(|p| p.y > 4.0 && p.x < 1.6),
+            "through the door: {:?}",
+            informed.points
+        );
+        assert!(
+            (informed.length - plain.length).abs() < 0.02 * plain.length,
+            "{} against {}",
+            informed.length,
+            plain.length
+        );
+        assert!(
+            scratch.expanded() * 3 < plain_expanded * 2,
+            "{} cells against {plain_expanded}",
+            scratch.expanded()
+        );
+        // A search through the grid's edge learns nothing (its goal is another each time).
+        g.search_with(&mut scratch, a, Point::new(30.0, 2.5), 0.1, 1.0).unwrap();
+        assert_eq!(scratch.learned().count(), 0);
     }
 }
