@@ -225,6 +225,11 @@ impl EchoMap {
         &self.config
     }
 
+    /// The map's lattice: its lower-left corner, cell size and cells a side.
+    pub(crate) fn lattice(&self) -> (Point, f64, usize) {
+        (self.origin, self.config.cell, self.n)
+    }
+
     fn index(&self, p: Point) -> Option<usize> {
         Some(self.row(p.y)? + self.column(p.x)?)
     }

@@ -25,6 +25,7 @@
 
 pub mod approach;
 pub mod dropout;
+pub mod goal_distances;
 pub mod graze;
 pub mod guard;
 pub mod pipeline;
@@ -174,7 +175,14 @@ impl RobustConfig {
                 value: w,
                 must: "be a finite number above 0 (1: the unweighted search)",
             }),
-            _ => Ok(()),
+            _ => match self.route.map(|r| r.goal_distances_for) {
+                Some(t) if crate::ron_file::Finite::check(t).is_err() => Err(ConfigError::OutOfRange {
+                    setting: "route.goal_distances_for",
+                    value: t,
+                    must: "be a finite number of seconds (0: not kept)",
+                }),
+                _ => Ok(()),
+            },
         }
     }
 
@@ -528,6 +536,25 @@ mod tests {
             );
         }
         assert_eq!(RobustConfig::default().check(), Ok(()));
+    }
+
+    #[test]
+    fn a_goal_distances_time_that_is_not_a_number_is_refused_in_the_file_and_in_code() {
+        let path = std::path::Path::new("robust.ron");
+        let e = crate::ron_file::from_str::<RobustConfig>("(route: Some((goal_distances_for: inf)))", path)
+            .unwrap_err();
+        assert!(e.message.contains("finite"), "{e}");
+        let ok: RobustConfig =
+            crate::ron_file::from_str("(route: Some((goal_distances_for: 10.0)))", path).unwrap();
+        assert_eq!(ok.route.unwrap().goal_distances_for, 10.0);
+        let config = RobustConfig {
+            route: Some(RouteConfig { goal_distances_for: f64::NAN, ..RouteConfig::default() }),
+            ..RobustConfig::default()
+        };
+        assert!(matches!(
+            config.check(),
+            Err(ConfigError::OutOfRange { setting: "route.goal_distances_for", .. })
+        ));
     }
 
     fn names(n: &RobustNavigator) -> Vec<&'static str> {

@@ -21,6 +21,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::goal_distances::GoalDistances;
 use super::pipeline::{Period, Strategy};
 use crate::geometry::Point;
 use crate::nav::dead_reckoning::OdomPose;
@@ -61,6 +62,11 @@ pub struct RouteConfig {
     /// little of the path driven (docs/speed.md). A finite number above 0.
     #[serde(deserialize_with = "positive")]
     pub heuristic_weight: f64,
+    /// Each plan's search learns its cells' distances to the goal and the next plans use them
+    /// for this long, s (Adaptive A*: [`super::goal_distances`]); 0 plans each time from the
+    /// straight line alone (as does any value below 0). A finite number.
+    #[serde(deserialize_with = "finite")]
+    pub goal_distances_for: f64,
 }
 
 impl Default for RouteConfig {
@@ -75,6 +81,7 @@ impl Default for RouteConfig {
             narrow_margin: Some(-0.02),
             narrow_detour: 1.0,
             heuristic_weight: 1.0,
+            goal_distances_for: 0.0,
         }
     }
 }
@@ -82,6 +89,38 @@ impl Default for RouteConfig {
 /// A setting that must be finite and above 0, rejected where the file gives it.
 fn positive<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     crate::ron_file::Positive::deserialize(d).map(|p| p.0)
+}
+
+/// A setting that must be finite, rejected where the file gives it.
+fn finite<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    crate::ron_file::Finite::deserialize(d).map(|p| p.0)
+}
+
+/// The learned distances for plans with `margin` (kept `keep_for` s), when they are kept and the
+/// target is on the planning grid (a way through the grid's edge leads to another goal each plan).
+fn goal_distances<'a>(
+    distances: &'a mut Vec<(f64, GoalDistances)>,
+    keep_for: f64,
+    map: &EchoMap,
+    margin: f64,
+    on_grid: bool,
+) -> Option<&'a mut GoalDistances> {
+    if keep_for <= 0.0 || !on_grid {
+        return None;
+    }
+    let (origin, cell, side) = map.lattice();
+    let at = match distances.iter().position(|(m, _)| *m == margin) {
+        Some(at) => at,
+        None => {
+            distances.push((margin, GoalDistances::new(keep_for, origin, cell, side)));
+            distances.len() - 1
+        }
+    };
+    let d = &mut distances[at].1;
+    if !d.is_on(origin, cell, side) {
+        *d = GoalDistances::new(keep_for, origin, cell, side);
+    }
+    Some(d)
 }
 
 /// A planned way: from the robot's position into the goal disc, odometry frame.
@@ -101,6 +140,8 @@ pub struct Route {
     grid: Option<crate::planner::OccupancyGrid>,
     /// The searches' bookkeeping, reused from plan to plan.
     scratch: crate::planner::SearchScratch,
+    /// What earlier searches learned of the distances to the goal, per plan margin.
+    distances: Vec<(f64, GoalDistances)>,
     planned_at: f64,
     /// The margin the way in `path` was planned with.
     path_margin: f64,
@@ -165,7 +206,7 @@ impl Route {
         if due {
             self.planned_at = now;
             self.plans += 1;
-            let usual = self.plan(map, here, target, self.config.margin);
+            let usual = self.plan(map, here, target, self.config.margin, now);
             let length = |w: &Option<Way>| w.as_ref().map_or(f64::INFINITY, |w| w.length);
             // No way into the goal disc is shorter than the straight line: a usual way within the
             // detour of that leaves the narrow one no chance, so it is not planned (the slack
@@ -175,7 +216,7 @@ impl Route {
                 .config
                 .narrow_margin
                 .filter(|_| length(&usual.0) >= shortest + self.config.narrow_detour)
-                .map(|m| (m, self.plan(map, here, target, m)));
+                .map(|m| (m, self.plan(map, here, target, m, now)));
             let (margin, way, grid) = match narrow {
                 Some((m, (way, grid)))
                     if way.is_some() && length(&way) + self.config.narrow_detour < length(&usual.0) =>
@@ -193,6 +234,7 @@ impl Route {
                     self.failures += 1;
                     self.path.clear();
                     map.clear();
+                    self.distances.iter_mut().for_each(|(_, d)| d.forget());
                     return None;
                 }
             }
@@ -223,6 +265,7 @@ impl Route {
         here: Point,
         target: Point,
         margin: f64,
+        now: f64,
     ) -> (Option<Way>, crate::planner::OccupancyGrid) {
         let inflate = ROBOT_RADIUS + margin;
         let mut grid =
@@ -231,8 +274,20 @@ impl Route {
         // for the nearest free cell (away from the echo), not through it.
         let start = if grid.blocked_at(here) { grid.nearest_free(here, 2.0 * inflate) } else { Some(here) };
         let radius = self.goal_radius(map);
+        let weight = self.config.heuristic_weight;
+        let keep_for = self.config.goal_distances_for;
+        let distances = goal_distances(&mut self.distances, keep_for, map, margin, grid.contains(target));
         let way = start.and_then(|s| {
-            let plan = grid.search_with(&mut self.scratch, s, target, radius, self.config.heuristic_weight);
+            let scratch = &mut self.scratch;
+            let plan = match distances {
+                Some(d) => {
+                    d.aim(target, radius);
+                    let plan = grid.search_informed(scratch, s, target, radius, weight, |p| d.at(p, now));
+                    d.learn(scratch.learned().map(|(k, g)| (grid.centre(k), g)), now);
+                    plan
+                }
+                None => grid.search_with(scratch, s, target, radius, weight),
+            };
             self.expanded += self.scratch.expanded() as u64;
             let plan = plan.ok()?;
             Some(if s == here {
