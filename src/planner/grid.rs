@@ -200,7 +200,7 @@ impl OccupancyGrid {
         radius: f64,
         weight: f64,
     ) -> Result<Plan, PlanError> {
-        self.search_informed(scratch, start, target, radius, weight, |_| 0.0)
+        self.search_from(scratch, start, target, radius, weight, None)
     }
 
     /// [`OccupancyGrid::search_with`] with `prior`, a lower bound of a point's distance to the
@@ -216,6 +216,20 @@ impl OccupancyGrid {
         radius: f64,
         weight: f64,
         prior: impl Fn(Point) -> f64,
+    ) -> Result<Plan, PlanError> {
+        self.search_from(scratch, start, target, radius, weight, Some(&prior))
+    }
+
+    /// The search itself, one copy of it for both callers (a copy per prior split the
+    /// compiler's inlining of its inner loops: 3 % more instructions in an office run).
+    fn search_from(
+        &mut self,
+        scratch: &mut SearchScratch,
+        start: Point,
+        target: Point,
+        radius: f64,
+        weight: f64,
+        prior: Option<&dyn Fn(Point) -> f64>,
     ) -> Result<Plan, PlanError> {
         let (si, sj) = self.cell_floor(start.x, start.y);
         let start_cell = sj * self.nx + si;
@@ -237,7 +251,7 @@ impl OccupancyGrid {
         target: Point,
         radius: f64,
         weight: f64,
-        prior: impl Fn(Point) -> f64,
+        prior: Option<&dyn Fn(Point) -> f64>,
     ) -> Result<Plan, PlanError> {
         let n = self.nx * self.ny;
         scratch.reset(n + 1);
@@ -251,8 +265,11 @@ impl OccupancyGrid {
         // (A weight of 1 multiplies exactly, and a prior not above the straight line leaves it
         // as it is: the plain keys to the last bit.)
         let h = |p: Point| {
-            let (line, known) = ((p.distance(target) - radius).max(0.0), prior(p));
-            weight * if known > line { known } else { line }
+            let line = (p.distance(target) - radius).max(0.0);
+            match prior.map(|f| f(p)) {
+                Some(known) if known > line => weight * known,
+                _ => weight * line,
+            }
         };
         let s = scratch;
         s.set(n, 0.0, usize::MAX);
