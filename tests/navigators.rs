@@ -573,45 +573,39 @@ fn robust_finds_the_door_out_of_a_room_with_exact_and_with_noisy_sensors() {
     }
 }
 
-#[test]
-fn the_weighted_search_finds_the_door_out_of_a_room_and_through_an_office() {
-    // `worlds/controllers/robust-weighted-search.ron`: the route's search with its heuristic
-    // weighted by 1.5 (fewer cells expanded per plan, a way up to about 1.5 × the map's
-    // shortest). Still through the door of the two rooms, and across the first office of the
-    // office suite (150 s, path ratio 1.15; the default search: 132 s, 1.11), exact sensors.
+/// The navigator of `worlds/controllers/FILE` through the door of the two rooms and across the
+/// first office of the office suite, exact sensors: each reached untouched within 1.5 × the
+/// shortest way.
+fn through_the_door_and_the_first_office(file: &str) {
     let w = world_from(TWO_ROOMS);
     let optimal = neurofuzzy_nav::planner::shortest_path(&w, &Default::default()).unwrap().length;
-    let (o, path, target) = drive_with(robust_with("robust-weighted-search.ron"), &w);
+    let (o, path, target) = drive_with(robust_with(file), &w);
     assert!(o.reached && o.collisions == 0, "{}", o.summary());
     assert!(path.last().unwrap().distance(target) <= w.reach_radius + 0.01);
     assert!(o.path_length_m <= 1.5 * optimal, "path ratio {}", o.path_length_m / optimal);
     let kind = neurofuzzy_nav::bench::generate::Kind::default_named("office").unwrap();
     let office = &neurofuzzy_nav::bench::generate::generate(&kind, 1, 0).unwrap();
     let optimal = neurofuzzy_nav::planner::shortest_path(office, &Default::default()).unwrap().length;
-    let (o, _, _) = drive_with(robust_with("robust-weighted-search.ron"), office);
+    let (o, _, _) = drive_with(robust_with(file), office);
     assert!(o.reached && o.collisions == 0, "office: {}", o.summary());
     assert!(o.path_length_m <= 1.5 * optimal, "office: path ratio {}", o.path_length_m / optimal);
+}
+
+#[test]
+fn the_weighted_search_finds_the_door_out_of_a_room_and_through_an_office() {
+    // `worlds/controllers/robust-weighted-search.ron`: the route's search with its heuristic
+    // weighted by 1.5 (fewer cells expanded per plan, a way up to about 1.5 × the map's
+    // shortest). The first office: 150 s, path ratio 1.15 (the default search: 132 s, 1.11).
+    through_the_door_and_the_first_office("robust-weighted-search.ron");
 }
 
 #[test]
 fn with_learned_goal_distances_the_door_out_of_a_room_and_the_way_through_an_office_are_found() {
     // `worlds/controllers/robust-goal-distances.ron`: each plan learns its cells' distances to
     // the goal and the next plans use them for 10 s (fewer cells expanded where a room's door
-    // lies behind the robot). Still through the door of the two rooms, and across the first
-    // office of the office suite within 1.5 × the shortest way (110 s, path ratio 1.03; the
-    // default search: 132 s, 1.11), exact sensors.
-    let w = world_from(TWO_ROOMS);
-    let optimal = neurofuzzy_nav::planner::shortest_path(&w, &Default::default()).unwrap().length;
-    let (o, path, target) = drive_with(robust_with("robust-goal-distances.ron"), &w);
-    assert!(o.reached && o.collisions == 0, "{}", o.summary());
-    assert!(path.last().unwrap().distance(target) <= w.reach_radius + 0.01);
-    assert!(o.path_length_m <= 1.5 * optimal, "path ratio {}", o.path_length_m / optimal);
-    let kind = neurofuzzy_nav::bench::generate::Kind::default_named("office").unwrap();
-    let office = &neurofuzzy_nav::bench::generate::generate(&kind, 1, 0).unwrap();
-    let optimal = neurofuzzy_nav::planner::shortest_path(office, &Default::default()).unwrap().length;
-    let (o, _, _) = drive_with(robust_with("robust-goal-distances.ron"), office);
-    assert!(o.reached && o.collisions == 0, "office: {}", o.summary());
-    assert!(o.path_length_m <= 1.5 * optimal, "office: path ratio {}", o.path_length_m / optimal);
+    // lies behind the robot). The first office: 110 s, path ratio 1.03 (the default search:
+    // 132 s, 1.11).
+    through_the_door_and_the_first_office("robust-goal-distances.ron");
 }
 
 #[test]
