@@ -14,8 +14,9 @@
 //! straight line; a disc of another size or a cleared map forgets everything. The goal is where
 //! the odometry puts the target, which moves a little from period to period (and a moving target
 //! more): a distance learned is lowered by how far the goal has moved since, which keeps it a
-//! bound (a point's distance to the disc changes by no more than the disc's centre moved). The values are held on the echo map's lattice (a planning grid's cells are offset
-//! from it by up to a cell), less a cell's diagonal, so a value is a bound anywhere in its cell.
+//! bound (a point's distance to the disc changes by no more than the disc's centre moved). The
+//! values are held on the echo map's lattice (a planning grid's cells are offset from it by up to
+//! a cell), less a cell's diagonal, so a value is a bound anywhere in its cell.
 
 use crate::geometry::Point;
 
