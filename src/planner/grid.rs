@@ -200,29 +200,17 @@ impl OccupancyGrid {
         radius: f64,
         weight: f64,
     ) -> Result<Plan, PlanError> {
-        self.search_from(scratch, start, target, radius, weight, None)
+        self.search_informed(scratch, start, target, radius, weight, None)
     }
 
     /// [`OccupancyGrid::search_with`] with `prior`, a lower bound of a point's distance to the
     /// disc known from elsewhere (what earlier searches to the same goal found: Adaptive A*),
-    /// taken where it exceeds the straight line. Where it is 0 the search is `search_with`'s bit
-    /// for bit. After a search that reached the disc on the grid, [`SearchScratch::learned`]
-    /// gives what it found of the distances.
+    /// taken where it exceeds the straight line. Without one, or where it is 0, the search is
+    /// `search_with`'s bit for bit. After a search that reached the disc on the grid,
+    /// [`SearchScratch::learned`] gives what it found of the distances. (The prior is a trait
+    /// object, so both callers share one copy of the search: a copy per prior split the
+    /// compiler's inlining of its inner loops, 3 % more instructions in an office run.)
     pub fn search_informed(
-        &mut self,
-        scratch: &mut SearchScratch,
-        start: Point,
-        target: Point,
-        radius: f64,
-        weight: f64,
-        prior: impl Fn(Point) -> f64,
-    ) -> Result<Plan, PlanError> {
-        self.search_from(scratch, start, target, radius, weight, Some(&prior))
-    }
-
-    /// The search itself, one copy of it for both callers (a copy per prior split the
-    /// compiler's inlining of its inner loops: 3 % more instructions in an office run).
-    fn search_from(
         &mut self,
         scratch: &mut SearchScratch,
         start: Point,
@@ -848,7 +836,7 @@ mod tests {
             assert!(d <= first.length + 1e-9);
         }
         // No prior: the plain search, bit for bit.
-        assert_eq!(g.search_informed(&mut scratch, a, b, 0.1, 1.0, |_| 0.0).unwrap(), first);
+        assert_eq!(g.search_informed(&mut scratch, a, b, 0.1, 1.0, Some(&|_| 0.0)).unwrap(), first);
         // From 0.3 m further along, with what the first search learned: the same way round
         // through the door, expanding about 60 % of the cells. Not fewer: the learned values
         // are exact from the first start, so every cell the start moved towards ties with the
@@ -860,7 +848,7 @@ mod tests {
         let a2 = Point::new(5.7, 2.6);
         let plain = g.search_with(&mut scratch, a2, b, 0.1, 1.0).unwrap();
         let plain_expanded = scratch.expanded();
-        let informed = g.search_informed(&mut scratch, a2, b, 0.1, 1.0, nearest).unwrap();
+        let informed = g.search_informed(&mut scratch, a2, b, 0.1, 1.0, Some(&nearest)).unwrap();
         assert!(
             informed.points.iter().any(|p| p.y > 4.0 && p.x < 1.6),
             "through the door: {:?}",

@@ -169,20 +169,25 @@ impl RobustConfig {
         }
         // A weight of 0 or less, or not a number, would order the search's open list by nothing
         // that leads to the target.
-        match self.route.map(|r| r.heuristic_weight) {
-            Some(w) if crate::ron_file::Positive::check(w).is_err() => Err(ConfigError::OutOfRange {
-                setting: "route.heuristic_weight",
-                value: w,
-                must: "be a finite number above 0 (1: the unweighted search)",
-            }),
-            _ => match self.route.map(|r| r.goal_distances_for) {
-                Some(t) if crate::ron_file::Finite::check(t).is_err() => Err(ConfigError::OutOfRange {
-                    setting: "route.goal_distances_for",
-                    value: t,
-                    must: "be a finite number of seconds (0: not kept)",
-                }),
-                _ => Ok(()),
-            },
+        let Some(route) = self.route else { return Ok(()) };
+        let (weight, keep_for) = (route.heuristic_weight, route.goal_distances_for);
+        let ranges = [
+            (
+                "route.heuristic_weight",
+                weight,
+                crate::ron_file::Positive::check(weight).is_ok(),
+                "be a finite number above 0 (1: the unweighted search)",
+            ),
+            (
+                "route.goal_distances_for",
+                keep_for,
+                crate::ron_file::Finite::check(keep_for).is_ok(),
+                "be a finite number of seconds (0: not kept)",
+            ),
+        ];
+        match ranges.into_iter().find(|&(_, _, ok, _)| !ok) {
+            Some((setting, value, _, must)) => Err(ConfigError::OutOfRange { setting, value, must }),
+            None => Ok(()),
         }
     }
 

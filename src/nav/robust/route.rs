@@ -282,7 +282,8 @@ impl Route {
             let plan = match distances {
                 Some(d) => {
                     d.aim(target, radius);
-                    let plan = grid.search_informed(scratch, s, target, radius, weight, |p| d.at(p, now));
+                    let plan =
+                        grid.search_informed(scratch, s, target, radius, weight, Some(&|p| d.at(p, now)));
                     d.learn(scratch.learned().map(|(k, g)| (grid.centre(k), g)), now);
                     plan
                 }
