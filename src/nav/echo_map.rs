@@ -73,6 +73,9 @@ pub struct EchoMap {
     stamp: Vec<f32>,
     /// When each cell was last shown free, s.
     freed: Vec<f32>,
+    /// When each cell last came to hold more evidence of echoes than against (the echo that
+    /// took it above 0), s; infinite if it never echoed.
+    heard_since: Vec<f32>,
     /// Cells that ever held an echo (the only ones that can be occupied), for planning.
     touched: Vec<usize>,
     /// Whether each cell is in `touched`.
@@ -117,6 +120,7 @@ impl EchoMap {
             evidence: vec![0.0; n * n],
             stamp: vec![f32::NEG_INFINITY; n * n],
             freed: vec![f32::NEG_INFINITY; n * n],
+            heard_since: vec![f32::INFINITY; n * n],
             touched: Vec::new(),
             listed: vec![false; n * n],
             now: 0.0,
@@ -267,7 +271,11 @@ impl EchoMap {
 
     fn add(&mut self, k: usize, delta: f32) {
         let c = self.config.clamp;
-        let e = (self.current(k) + delta).clamp(-c, c);
+        let before = self.current(k);
+        let e = (before + delta).clamp(-c, c);
+        if delta > 0.0 && before <= 0.0 {
+            self.heard_since[k] = self.now as f32;
+        }
         // Listed at its first echo, whatever evidence came before (a cell first shown free and
         // later echoing must still reach the planner).
         if delta > 0.0 && !self.listed[k] {
@@ -321,6 +329,17 @@ impl EchoMap {
     pub fn moved_into_free(&self, pose: OdomPose, i: usize, range: f64, since: f64) -> bool {
         self.arc(pose, i, range)
             .all(|(_, k)| k.is_some_and(|k| self.freed[k] as f64 >= since && self.current(k) < 0.0))
+    }
+
+    /// Whether an echo of sensor `i` at `range` m, taken at `pose`, lies at some point of its
+    /// arc (five rays across the cone, at the reading) on an obstacle the map has held since
+    /// `before` (s) or earlier: a still obstacle the sonars had already heard there, not
+    /// something that came since.
+    pub fn heard_before(&self, pose: OdomPose, i: usize, range: f64, before: f64) -> bool {
+        let occupied = self.config.occupied_above;
+        self.arc(pose, i, range).step_by(2).any(|(_, k)| {
+            k.is_some_and(|k| self.current(k) > occupied && self.heard_since[k] as f64 <= before)
+        })
     }
 
     /// The points of an echo's arc the moved-in tests ask (five rays across the cone, at the
@@ -766,6 +785,37 @@ mod tests {
             m.update(pose, &s, now);
         }
         assert!(fooled, "the closing rate alone yields to the wall");
+    }
+
+    #[test]
+    fn a_wall_heard_long_ago_is_heard_before_and_a_new_echo_or_one_after_free_space_is_not() {
+        // The robot stands 0.3 m from a wall ahead: the front sonar hears it from t = 0.
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        let pose = OdomPose::default();
+        for k in 0..60 {
+            m.update(pose, &ring_with(4, 0.3), 0.1 * k as f64);
+        }
+        assert!(m.heard_before(pose, 4, 0.3, 5.0), "heard from 0 s");
+        assert!(!m.heard_before(pose, 4, 0.3, -0.5), "not before it was first heard");
+        // Nearer than the wall, where the sonar saw free space: something new.
+        assert!(!m.heard_before(pose, 4, 0.15, 5.0));
+        // The cells carved free and then heard again: their run of echoes starts anew.
+        for k in 60..80 {
+            m.update(pose, &[MAX_RANGE; COUNT], 0.1 * k as f64);
+        }
+        for k in 80..90 {
+            m.update(pose, &ring_with(4, 0.3), 0.1 * k as f64);
+        }
+        // (The first echoes only pay off the free evidence: the run begins once they outweigh it.)
+        assert!(!m.heard_before(pose, 4, 0.3, 8.0), "heard again only after 8 s");
+        assert!(m.heard_before(pose, 4, 0.3, 9.0));
+    }
+
+    /// Readings with nothing in range but `d` on sonar `i`.
+    fn ring_with(i: usize, d: f64) -> [f64; COUNT] {
+        let mut s = [MAX_RANGE; COUNT];
+        s[i] = d;
+        s
     }
 
     #[test]
