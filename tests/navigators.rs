@@ -663,7 +663,12 @@ fn the_dropout_bridge_is_inert_with_exact_sensors() {
 /// Periods in which the robust navigator gave way (yield, retreat, graze) in `world`, exact
 /// sensors, and the outcome.
 fn periods_giving_way(world: &World) -> (Outcome, [u32; 3]) {
-    let mut driver = controllers::build(&Choice::named("robust")).unwrap();
+    periods_giving_way_with(&Choice::named("robust"), world)
+}
+
+/// [`periods_giving_way`] for the navigator `choice` builds.
+fn periods_giving_way_with(choice: &Choice, world: &World) -> (Outcome, [u32; 3]) {
+    let mut driver = controllers::build(choice).unwrap();
     let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
     let mut counts = [0; 3];
     while sim.step(&mut [&mut DriverPlugin(driver.as_mut()) as &mut dyn Plugin]) {
@@ -677,6 +682,22 @@ fn periods_giving_way(world: &World) -> (Outcome, [u32; 3]) {
         }
     }
     (sim.outcome().unwrap().clone(), counts)
+}
+
+#[test]
+fn with_heard_walls_left_out_no_graze_arc_fires_at_office_0s_walls() {
+    // `worlds/controllers/robust-heard-walls.ron`: an echo on a cell the echo map has held for
+    // 5 s before the graze window is a wall heard long ago, not a mover. In office 0 (no movers)
+    // the default arcs 3 times at walls (132 s); with the file, never (115 s), and the target
+    // is reached without contact all the same.
+    let office = generate::generate(&Kind::default_named("office").unwrap(), 1, 0).unwrap();
+    let (default, [_, _, default_grazed]) = periods_giving_way(&office);
+    let (o, [yielded, retreated, grazed]) =
+        periods_giving_way_with(&robust_with("robust-heard-walls.ron"), &office);
+    assert!(default.reached && default_grazed > 0, "{} grazing {default_grazed}", default.summary());
+    assert!(o.reached && o.collisions == 0, "{}", o.summary());
+    assert_eq!((yielded, retreated, grazed), (0, 0, 0), "periods yielding, retreating, grazing");
+    assert!(o.time_s < default.time_s, "{} s against {} s", o.time_s, default.time_s);
 }
 
 #[test]

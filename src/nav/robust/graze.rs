@@ -9,11 +9,15 @@
 //! `still_distance` m of where it stands and `still_turn` rad of its heading) and a reading under
 //! `near` m at both ends of that time fell by more than `drop` m, three standard errors of the
 //! difference of two readings at that range (the sonar's stated noise; none for exact sensors)
-//! and the robot's own displacement. "Still" is loose: the controller keeps turning while the guard
+//! and the robot's own displacement (on request, `heard_before`, off by default: and the echo
+//! does not lie on an obstacle the echo map has held since that many seconds before the window,
+//! [`EchoMap::heard_before`]). "Still" is loose: the controller keeps turning while the guard
 //! holds the robot, and movers hit it so (0.005 rad and 2 mm gained nothing on the crossing
 //! suite, 0.05 rad 4 worlds, 0.3 rad 7 more). A cone turning over a still obstacle fires it in
-//! static worlds too: the way check keeps those arcs off every obstacle, but they lengthen
-//! paths (README, "The robust navigator"). Readings whose noise allowance exceeds `max_noise` m
+//! static worlds too, mostly at walls the sonars had heard there long before: `heard_before`
+//! leaves those out (a mover's echo lies where nothing echoed seconds ago). The way check keeps
+//! every arc off every obstacle, but false arcs lengthen paths (docs/robust.md, "Walls heard long
+//! ago"). Readings whose noise allowance exceeds `max_noise` m
 //! are not looked at: the typical profile's is at least 8.5 cm, more than any graze falls in
 //! 0.5 s, so with it the strategy is inert (it fired on noise, and an arc on a noisy map touched
 //! a maze wall).
@@ -75,6 +79,12 @@ pub struct GrazeConfig {
     pub tolerance: f64,
     /// Obstacles of the echo map this near the disc ahead must not come nearer, m.
     pub margin: f64,
+    /// An echo that lies on an obstacle the echo map had heard this many seconds before the
+    /// window began is a still obstacle, not a graze ([`EchoMap::heard_before`]); `None` (the
+    /// default): every echo counts. `Some(5.0)` (`worlds/controllers/robust-heard-walls.ron`)
+    /// shortens the static suites' paths; not the default because the ways it forks lead
+    /// `approach` into a false retreat in `complex_static.ron` (docs/robust.md).
+    pub heard_before: Option<f64>,
 }
 
 impl Default for GrazeConfig {
@@ -92,6 +102,7 @@ impl Default for GrazeConfig {
             look: 0.5,
             tolerance: 0.01,
             margin: 0.05,
+            heard_before: None,
         }
     }
 }
@@ -127,7 +138,13 @@ impl Graze {
     }
 
     /// The side (+1 left, −1 right) of the reading that closed in on the still robot, if one did.
-    fn closing_side(&self, sonar: &[f64; COUNT], pose: OdomPose, periods: usize) -> Option<f64> {
+    fn closing_side(
+        &self,
+        sonar: &[f64; COUNT],
+        pose: OdomPose,
+        periods: usize,
+        still_obstacle: impl Fn(usize, f64) -> bool,
+    ) -> Option<f64> {
         let c = &self.config;
         if self.history.len() < periods {
             return None;
@@ -154,6 +171,7 @@ impl Graze {
                 && noise <= c.max_noise
                 && before - d > c.drop + noise + moved
                 && nearest.is_none_or(|(n, _)| d < n)
+                && !still_obstacle(i, d)
             {
                 nearest = Some((d, i));
             }
@@ -215,7 +233,10 @@ impl Graze {
         let c = self.config;
         let periods = ((c.window / dt).round() as usize).max(1);
         let arcing = now < self.until;
-        let side = if arcing { None } else { self.closing_side(sonar, pose, periods) };
+        let still_obstacle = |i: usize, d: f64| {
+            c.heard_before.is_some_and(|t| map.heard_before(pose, i, d, now - c.window - t))
+        };
+        let side = if arcing { None } else { self.closing_side(sonar, pose, periods, still_obstacle) };
         self.history.push_back((*sonar, pose));
         while self.history.len() > periods {
             self.history.pop_front();
@@ -374,6 +395,28 @@ mod tests {
             let s = ring(7, 0.11 - 0.0015 * k as f64);
             assert_eq!(g.update(&s, at(0.0015 * k as f64, 0.0), DT, DT * k as f64, &map, trail), None);
         }
+    }
+
+    #[test]
+    fn no_arc_for_an_echo_on_an_obstacle_the_map_heard_long_before() {
+        // The map heard an obstacle 11 cm off sonar 7 from 0 to 1 s; at 10 s its reading falls
+        // as a graze's would (a cone turning over the obstacle's face reads so).
+        let heard_from = |t0: f64| {
+            let mut map = seen_around();
+            for k in 0..10 {
+                map.update(at(0.0, 0.0), &ring(7, 0.11), t0 + DT * k as f64);
+            }
+            map
+        };
+        let c = GrazeConfig { heard_before: Some(5.0), ..GrazeConfig::default() };
+        let mut g = Graze::new(c, 0.0, 0.0);
+        assert_eq!(stand(&mut g, &heard_from(0.0), 7, 0.001, 6, 10.0), None, "heard 9.5 s before");
+        // Heard first 3 s before the window: it may be a mover's, and the arc begins.
+        let mut g = Graze::new(c, 0.0, 0.0);
+        assert!(stand(&mut g, &heard_from(6.5), 7, 0.001, 6, 10.0).is_some(), "heard 3 s before");
+        // Without the test every such fall begins one.
+        let mut g = Graze::new(GrazeConfig { heard_before: None, ..c }, 0.0, 0.0);
+        assert!(stand(&mut g, &heard_from(0.0), 7, 0.001, 6, 10.0).is_some());
     }
 
     #[test]
