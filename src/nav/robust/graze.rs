@@ -83,8 +83,28 @@ pub struct GrazeConfig {
     /// window began is a still obstacle, not a graze ([`EchoMap::heard_before`]); `None` (the
     /// default): every echo counts. `Some(5.0)` (`worlds/controllers/robust-heard-walls.ron`)
     /// shortens the static suites' paths; not the default because the ways it forks lead
-    /// `approach` into a false retreat in `complex_static.ron` (docs/robust.md).
+    /// `approach` into a false retreat in `complex_static.ron` (docs/robust.md). A finite number
+    /// of seconds, at least 0.
+    #[serde(deserialize_with = "seconds_ago")]
     pub heard_before: Option<f64>,
+}
+
+/// A time back from now, rejected where the file gives it unless finite and at least 0.
+fn seconds_ago<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let t = Option::<f64>::deserialize(d)?;
+    match t {
+        Some(v) if !GrazeConfig::is_seconds_ago(v) => Err(serde::de::Error::custom(format!(
+            "expected a finite number of seconds, at least 0, found {v}"
+        ))),
+        _ => Ok(t),
+    }
+}
+
+impl GrazeConfig {
+    /// Whether `v` can be [`GrazeConfig::heard_before`]'s time: finite and at least 0.
+    pub fn is_seconds_ago(v: f64) -> bool {
+        v.is_finite() && v >= 0.0
+    }
 }
 
 impl Default for GrazeConfig {

@@ -169,22 +169,30 @@ impl RobustConfig {
         }
         // A weight of 0 or less, or not a number, would order the search's open list by nothing
         // that leads to the target.
-        let Some(route) = self.route else { return Ok(()) };
-        let (weight, keep_for) = (route.heuristic_weight, route.goal_distances_for);
-        let ranges = [
-            (
+        let mut ranges = Vec::new();
+        if let Some(route) = self.route {
+            let (weight, keep_for) = (route.heuristic_weight, route.goal_distances_for);
+            ranges.push((
                 "route.heuristic_weight",
                 weight,
                 crate::ron_file::Positive::check(weight).is_ok(),
                 "be a finite number above 0 (1: the unweighted search)",
-            ),
-            (
+            ));
+            ranges.push((
                 "route.goal_distances_for",
                 keep_for,
                 crate::ron_file::Finite::check(keep_for).is_ok(),
                 "be a finite number of seconds (0: not kept)",
-            ),
-        ];
+            ));
+        }
+        if let Some(t) = self.graze.and_then(|g| g.heard_before) {
+            ranges.push((
+                "graze.heard_before",
+                t,
+                GrazeConfig::is_seconds_ago(t),
+                "be a finite number of seconds, at least 0",
+            ));
+        }
         match ranges.into_iter().find(|&(_, _, ok, _)| !ok) {
             Some((setting, value, _, must)) => Err(ConfigError::OutOfRange { setting, value, must }),
             None => Ok(()),
@@ -560,6 +568,24 @@ mod tests {
             config.check(),
             Err(ConfigError::OutOfRange { setting: "route.goal_distances_for", .. })
         ));
+    }
+
+    #[test]
+    fn a_graze_heard_before_time_below_0_or_not_a_number_is_refused_in_the_file_and_in_code() {
+        let path = std::path::Path::new("robust.ron");
+        for bad in ["-1.0", "inf", "NaN"] {
+            let text = format!("(graze: Some((heard_before: Some({bad}))))");
+            let e = crate::ron_file::from_str::<RobustConfig>(&text, path).unwrap_err();
+            assert!(e.message.contains("at least 0"), "{bad}: {e}");
+        }
+        let ok: RobustConfig =
+            crate::ron_file::from_str("(graze: Some((heard_before: Some(5.0))))", path).unwrap();
+        assert_eq!(ok.graze.unwrap().heard_before, Some(5.0));
+        let config = RobustConfig {
+            graze: Some(GrazeConfig { heard_before: Some(-0.5), ..GrazeConfig::default() }),
+            ..RobustConfig::default()
+        };
+        assert!(matches!(config.check(), Err(ConfigError::OutOfRange { setting: "graze.heard_before", .. })));
     }
 
     fn names(n: &RobustNavigator) -> Vec<&'static str> {
