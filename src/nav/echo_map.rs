@@ -793,7 +793,7 @@ mod tests {
         let mut m = EchoMap::new(EchoMapConfig::default());
         let pose = OdomPose::default();
         for k in 0..60 {
-            m.update(pose, &ring_with(4, 0.3), 0.1 * k as f64);
+            m.update(pose, &sweep(0.3), 0.1 * k as f64);
         }
         assert!(m.heard_before(pose, 4, 0.3, 5.0), "heard from 0 s");
         assert!(!m.heard_before(pose, 4, 0.3, -0.5), "not before it was first heard");
@@ -804,18 +804,11 @@ mod tests {
             m.update(pose, &[MAX_RANGE; COUNT], 0.1 * k as f64);
         }
         for k in 80..90 {
-            m.update(pose, &ring_with(4, 0.3), 0.1 * k as f64);
+            m.update(pose, &sweep(0.3), 0.1 * k as f64);
         }
         // (The first echoes only pay off the free evidence: the run begins once they outweigh it.)
         assert!(!m.heard_before(pose, 4, 0.3, 8.0), "heard again only after 8 s");
         assert!(m.heard_before(pose, 4, 0.3, 9.0));
-    }
-
-    /// Readings with nothing in range but `d` on sonar `i`.
-    fn ring_with(i: usize, d: f64) -> [f64; COUNT] {
-        let mut s = [MAX_RANGE; COUNT];
-        s[i] = d;
-        s
     }
 
     #[test]

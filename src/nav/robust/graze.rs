@@ -44,6 +44,7 @@ use crate::nav::dead_reckoning::OdomPose;
 use crate::nav::echo_map::EchoMap;
 use crate::robot::ROBOT_RADIUS;
 use crate::robot::WheelCommand;
+use crate::robot::noise::check_non_negative;
 use crate::robot::sonar::{ANGLES_DEG, COUNT};
 
 /// Points on the rim of the disc ahead that must be known free (22.5° apart: 5 cm on the rim,
@@ -89,22 +90,10 @@ pub struct GrazeConfig {
     pub heard_before: Option<f64>,
 }
 
-/// A time back from now, rejected where the file gives it unless finite and at least 0.
+/// A time back from now, rejected where the file gives it unless finite and at least 0 (the
+/// noise model's check).
 fn seconds_ago<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-    let t = Option::<f64>::deserialize(d)?;
-    match t {
-        Some(v) if !GrazeConfig::is_seconds_ago(v) => Err(serde::de::Error::custom(format!(
-            "expected a finite number of seconds, at least 0, found {v}"
-        ))),
-        _ => Ok(t),
-    }
-}
-
-impl GrazeConfig {
-    /// Whether `v` can be [`GrazeConfig::heard_before`]'s time: finite and at least 0.
-    pub fn is_seconds_ago(v: f64) -> bool {
-        v.is_finite() && v >= 0.0
-    }
+    Option::<f64>::deserialize(d)?.map(check_non_negative).transpose().map_err(serde::de::Error::custom)
 }
 
 impl Default for GrazeConfig {

@@ -189,7 +189,7 @@ impl RobustConfig {
             ranges.push((
                 "graze.heard_before",
                 t,
-                GrazeConfig::is_seconds_ago(t),
+                crate::robot::noise::check_non_negative(t).is_ok(),
                 "be a finite number of seconds, at least 0",
             ));
         }
@@ -576,7 +576,7 @@ mod tests {
         for bad in ["-1.0", "inf", "NaN"] {
             let text = format!("(graze: Some((heard_before: Some({bad}))))");
             let e = crate::ron_file::from_str::<RobustConfig>(&text, path).unwrap_err();
-            assert!(e.message.contains("at least 0"), "{bad}: {e}");
+            assert!(e.message.contains("finite number ≥ 0"), "{bad}: {e}");
         }
         let ok: RobustConfig =
             crate::ron_file::from_str("(graze: Some((heard_before: Some(5.0))))", path).unwrap();
