@@ -13,6 +13,7 @@
 use super::dead_reckoning::OdomPose;
 use crate::geometry::{Point, wrap_angle};
 use crate::planner::OccupancyGrid;
+use crate::robot::Odometry;
 use crate::robot::sonar::{self, CONE_DEG, COUNT, MAX_RANGE, MIN_RANGE};
 
 /// How the map keeps evidence.
@@ -107,6 +108,11 @@ pub const SETTLED: f32 = 2.0;
 /// half a cone (12.5°) may lie between the ray to a cell and the ray that echoed; the rest is a
 /// margin for a line read from 7 × 7 cells.
 const NOT_FLAT_BEYOND_DEG: f64 = 70.0;
+
+/// A turn that moves a cone's edge sideways slower than this (m/s, at the reading) is the
+/// wheels' jitter on a standing robot, not a turn: [`EchoMap::moved_in`] asks no cell outside
+/// its leading edge. complex_static's slow turn onto a wall swept its edge at 2.4 cm/s.
+pub const TURN_SWEEP_FLOOR: f64 = 0.01;
 
 impl EchoMap {
     /// An empty map around the odometry frame's origin.
@@ -302,18 +308,29 @@ impl EchoMap {
 
     /// Whether an echo of sensor `i` at `range` m, taken at `pose`, lies where the sonars saw
     /// free space at or after `since` (s) at every point of its arc and a cell beyond (the cone's
-    /// whole width, 5 rays): something moved in. A still obstacle's echo cannot: wherever along
-    /// the arc it lies, its surface and the space behind it were never seen free (a cone that
-    /// saw through them would have read the obstacle instead). Both are asked because cells
-    /// are coarse: a cell straddling a wall met obliquely can be carved from in front, and a
-    /// cell beyond a wall's end or a cylinder's flank is free space. `unseen_behind`: a
+    /// whole width, 5 rays) and, while the robot turns (as its `wheels` say) faster than it
+    /// drives, a cell outside the cone's edge it turns towards: something moved in. A still obstacle's echo cannot:
+    /// wherever along the arc it lies, its surface and the space behind it were never seen
+    /// free (a cone that saw through them would have read the obstacle instead). All three are
+    /// asked because cells are coarse: a cell straddling a wall met obliquely can be carved
+    /// from in front, a cell beyond a wall's end or a cylinder's flank is free space, and a
+    /// wall met at a grazing angle by a turning cone's leading edge runs nearly parallel to the
+    /// ray beyond the echo, its inside only beside it. `unseen_behind`: a
     /// point behind the robot's flanks (robot-frame bearing beyond ±90°) of which the map has
     /// no evidence counts as free too: no cone looks there while the robot drives forward, so
     /// a mover from behind is first heard there, where a still obstacle comes into a cone only
     /// if the robot backs or turns. Ask before this sweep is taken into the map (the sweep's
     /// own echo marks the arc).
-    pub fn moved_in(&self, pose: OdomPose, i: usize, range: f64, since: f64, unseen_behind: bool) -> bool {
-        self.arc(pose, i, range).all(|(local, k)| {
+    pub fn moved_in(
+        &self,
+        pose: OdomPose,
+        i: usize,
+        range: f64,
+        since: f64,
+        unseen_behind: bool,
+        wheels: Odometry,
+    ) -> bool {
+        self.arc(pose, i, range).chain(self.leading_flank(pose, i, range, wheels)).all(|(local, k)| {
             let Some(k) = k else { return false };
             self.freed[k] as f64 >= since || (unseen_behind && self.forgotten(k) && local.x < 0.0)
         })
@@ -354,6 +371,31 @@ impl EchoMap {
                 (local, self.index(pose.to_odom(local)))
             },
         )
+    }
+
+    /// The point a cell outside the edge a turning cone sweeps on, at the reading, robot
+    /// frame, with its cell: while the turn moves that edge sideways faster than the robot
+    /// drives (and than [`TURN_SWEEP_FLOOR`]), a still wall comes into the cone there. Met at a
+    /// grazing angle, the wall has its surface at the edge and its inside just beyond it, where
+    /// the arc's own points (in the cells in front of the surface, and a cell further along the
+    /// nearly parallel ray) do not reach. A driving robot's edge sweeping along a wall is the
+    /// arc's case.
+    fn leading_flank(
+        &self,
+        pose: OdomPose,
+        i: usize,
+        range: f64,
+        wheels: Odometry,
+    ) -> Option<(Point, Option<usize>)> {
+        let turn_rate = wheels.turn_rate();
+        if range * turn_rate.abs() <= wheels.speed().abs().max(TURN_SWEEP_FLOOR) {
+            return None;
+        }
+        let f = turn_rate.signum();
+        let edge = sonar::axis(i) + f * (CONE_DEG / 2.0).to_radians();
+        let outward = Point::from_angle(edge + f * std::f64::consts::FRAC_PI_2);
+        let local = sonar::mount(i) + Point::from_angle(edge) * range + outward * self.config.cell;
+        Some((local, self.index(pose.to_odom(local))))
     }
 
     /// Whether an obstacle of the map lies within `r` m of `p`: [`EchoMap::obstacles_near`]
@@ -777,7 +819,7 @@ mod tests {
             let s: [f64; COUNT] = std::array::from_fn(|i| reading(pose, i, a, b));
             for (i, &d) in s.iter().enumerate() {
                 assert!(
-                    d >= MAX_RANGE || !m.moved_in(pose, i, d, now - 3.0, true),
+                    d >= MAX_RANGE || !m.moved_in(pose, i, d, now - 3.0, true, Odometry::default()),
                     "period {k}, sonar {i} at {d}"
                 );
             }
@@ -785,6 +827,55 @@ mod tests {
             m.update(pose, &s, now);
         }
         assert!(fooled, "the closing rate alone yields to the wall");
+    }
+
+    #[test]
+    fn a_wall_met_at_a_grazing_angle_by_a_turning_cones_edge_never_moved_in() {
+        // complex_static.ron at 371 s: the robot came along a wall's top face, stands just
+        // beyond its corner, 0.1 m off its side face, and turns slowly towards it (0.03 rad/s,
+        // under the approach's max_turn_rate). The right sonar's (−40°) cone edge meets the side
+        // face 5° off parallel, so its reading falls as the edge sweeps on (0.3 m/s at 0.9 m):
+        // the approach test alone takes the face for a mover. The edge's echo lies in the cells
+        // in front of the face, which the cone carved free a moment before (the face lies 5 mm
+        // into a cell, as odometry's drift puts it); the cell just outside the edge is the
+        // wall's inside, never seen free.
+        let face = [Point::new(-0.095, -0.15), Point::new(-0.095, -4.0)];
+        let top = [Point::new(-2.7, -0.15), Point::new(-0.095, -0.15)];
+        let mut m = EchoMap::new(EchoMapConfig::default());
+        let mut approach = crate::nav::robust::approach::Approach::new(Default::default());
+        let (mut fooled, mut arc_alone_moved_in) = (false, false);
+        // Wheels at ∓2.7 mm/s: turning right at 0.03 rad/s, standing.
+        let turning = Odometry { left: 0.0027, right: -0.0027 };
+        // Along the top face (4 s), then turning towards the side face (7 s).
+        for k in 0..110 {
+            let now = 0.1 * k as f64;
+            let pose = match k {
+                0..40 => OdomPose { position: Point::new(-1.2 + 0.03 * k as f64, 0.0), heading: 0.0 },
+                _ => OdomPose { position: Point::new(0.0, 0.0), heading: -0.6 - 0.003 * (k - 40) as f64 },
+            };
+            let s: [f64; COUNT] = std::array::from_fn(|i| {
+                reading(pose, i, face[0], face[1]).min(reading(pose, i, top[0], top[1]))
+            });
+            for (i, &d) in s.iter().enumerate() {
+                let wheels = if k >= 40 { turning } else { Odometry::default() };
+                assert!(
+                    d >= MAX_RANGE || !m.moved_in(pose, i, d, now - 3.0, true, wheels),
+                    "period {k}, sonar {i} at {d}"
+                );
+                // The arc alone lies in cells seen free: the leading edge's cell refuses it, and
+                // a standing robot's wheel jitter asks no such cell.
+                let standing = m.moved_in(pose, i, d, now - 3.0, true, Odometry::default());
+                arc_alone_moved_in |= d < MAX_RANGE && standing;
+                let jitter = Odometry { left: 1e-6, right: -1e-6 };
+                assert_eq!(m.moved_in(pose, i, d, now - 3.0, true, jitter), standing);
+            }
+            if k >= 40 {
+                fooled |= approach.update(&s, 0.0, -0.03, 0.1, now);
+            }
+            m.update(pose, &s, now);
+        }
+        assert!(fooled, "the closing rate alone yields to the face");
+        assert!(arc_alone_moved_in, "the arc's own cells were carved free");
     }
 
     #[test]
@@ -820,7 +911,7 @@ mod tests {
         for k in 0..100 {
             let now = 0.1 * k as f64;
             let d = 1.5 - 0.01 * k as f64;
-            let moved = m.moved_in(pose, 4, d, now - 3.0, false);
+            let moved = m.moved_in(pose, 4, d, now - 3.0, false, Odometry::default());
             if moved && first.is_none() {
                 first = Some(k);
             }
@@ -836,7 +927,7 @@ mod tests {
         let mut was = true;
         for k in 100..140 {
             let now = 0.1 * k as f64;
-            let moved = m.moved_in(pose, 4, 0.5, now - 3.0, false);
+            let moved = m.moved_in(pose, 4, 0.5, now - 3.0, false, Odometry::default());
             assert!(!moved || was, "period {k}: moved in again");
             assert!(moved || k > 100, "period {k}: it has just come in");
             was = moved;
@@ -859,7 +950,7 @@ mod tests {
         }
         m.update(pose, &sweep(MAX_RANGE), 0.4);
         let now = 0.5;
-        assert!(m.moved_in(pose, 4, 1.0, now - 3.0, false));
+        assert!(m.moved_in(pose, 4, 1.0, now - 3.0, false, Odometry::default()));
         assert!(!m.moved_into_free(pose, 4, 1.0, now - 3.0));
         // Something that steps into the cone where the map holds the space free (30 empty
         // sweeps first), then closes in at 0.1 m/s: it is in space believed free for its first
@@ -874,8 +965,10 @@ mod tests {
         for k in 30..60 {
             let now = 0.1 * k as f64;
             let d = 0.8 - 0.01 * (k - 30) as f64;
-            let (moved, into_free) =
-                (m.moved_in(pose, 4, d, now - 3.0, false), m.moved_into_free(pose, 4, d, now - 3.0));
+            let (moved, into_free) = (
+                m.moved_in(pose, 4, d, now - 3.0, false, Odometry::default()),
+                m.moved_into_free(pose, 4, d, now - 3.0),
+            );
             seq.push(match (moved, into_free) {
                 (true, true) => 'F',
                 (true, false) => 'M',

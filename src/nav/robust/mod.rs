@@ -447,7 +447,7 @@ impl Driver for RobustNavigator {
                 let since = now - within;
                 let moved_in: [bool; COUNT] = std::array::from_fn(|i| {
                     let d = sensors.sonar[i];
-                    d < MAX_RANGE && self.map.moved_in(pose, i, d, since, forward)
+                    d < MAX_RANGE && self.map.moved_in(pose, i, d, since, forward, *odometry)
                 });
                 // Only echoes that moved in can lie in space still believed free.
                 let into_free = std::array::from_fn(|i| {
