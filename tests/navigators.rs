@@ -685,19 +685,20 @@ fn periods_giving_way_with(choice: &Choice, world: &World) -> (Outcome, [u32; 3]
 }
 
 #[test]
-fn with_heard_walls_left_out_no_graze_arc_fires_at_office_0s_walls() {
-    // `worlds/controllers/robust-heard-walls.ron`: an echo on a cell the echo map has held for
-    // 5 s before the graze window is a wall heard long ago, not a mover. In office 0 (no movers)
-    // the default arcs 3 times at walls (132 s); with the file, never (115 s), and the target
-    // is reached without contact all the same.
+fn no_graze_arc_fires_at_office_0s_walls_heard_long_ago() {
+    // An echo on a cell the echo map has held for 5 s before the graze window is a wall heard
+    // long ago, not a mover (`GrazeConfig::heard_before`). In office 0 (no movers) a graze
+    // started by every falling echo (`worlds/controllers/robust-graze-every-echo.ron`) arcs 3
+    // times at walls (132 s); as shipped, never (115 s), and the target is reached without
+    // contact all the same.
     let office = generate::generate(&Kind::default_named("office").unwrap(), 1, 0).unwrap();
-    let (default, [_, _, default_grazed]) = periods_giving_way(&office);
-    let (o, [yielded, retreated, grazed]) =
-        periods_giving_way_with(&robust_with("robust-heard-walls.ron"), &office);
-    assert!(default.reached && default_grazed > 0, "{} grazing {default_grazed}", default.summary());
+    let (every, [_, _, every_grazed]) =
+        periods_giving_way_with(&robust_with("robust-graze-every-echo.ron"), &office);
+    let (o, [yielded, retreated, grazed]) = periods_giving_way(&office);
+    assert!(every.reached && every_grazed > 0, "{} grazing {every_grazed}", every.summary());
     assert!(o.reached && o.collisions == 0, "{}", o.summary());
     assert_eq!((yielded, retreated, grazed), (0, 0, 0), "periods yielding, retreating, grazing");
-    assert!(o.time_s < default.time_s, "{} s against {} s", o.time_s, default.time_s);
+    assert!(o.time_s < every.time_s, "{} s against {} s", o.time_s, every.time_s);
 }
 
 #[test]
@@ -705,13 +706,18 @@ fn with_exact_sensors_no_still_wall_is_taken_for_a_mover() {
     // An approach counts only where the echo lies in space the sonars saw free lately, which a
     // still obstacle's never does. Before, a side cone's edge sweeping along a wall met obliquely
     // read as a closing mover: in office 0 of the office suite (seed 1, no movers) the robot
-    // yielded 893 periods and retreated 23 times, reaching the target after 273 s; now 132 s,
-    // neither. The graze arc is a trigger of its own (a reading under 0.12 m falling while the
-    // robot stands) and still fires on still walls: 3 arcs there, 1 in complex_static.
+    // yielded 893 periods and retreated 23 times, reaching the target after 273 s; now 115 s,
+    // neither. In complex_static a cone turning slowly onto a wall met 5° off parallel read so
+    // too (a retreat at 371.7 s) until the cell outside its leading edge was asked as well. The
+    // graze arc is a trigger of its own (a reading under 0.12 m falling while the robot
+    // stands); it leaves out walls heard long ago, and still arcs once in the U-trap.
     let office = generate::generate(&Kind::default_named("office").unwrap(), 1, 0).unwrap();
     for w in [office, world("complex_static"), world("u_trap")] {
-        let (o, [yielded, retreated, _grazed]) = periods_giving_way(&w);
+        let (o, [yielded, retreated, grazed]) = periods_giving_way(&w);
         assert!(o.reached && o.collisions == 0, "{}: {}", w.name, o.summary());
         assert_eq!((yielded, retreated), (0, 0), "{}: periods yielding, retreating", w.name);
+        if w.name != "u_trap" {
+            assert_eq!(grazed, 0, "{}: periods grazing", w.name);
+        }
     }
 }

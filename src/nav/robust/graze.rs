@@ -9,15 +9,14 @@
 //! `still_distance` m of where it stands and `still_turn` rad of its heading) and a reading under
 //! `near` m at both ends of that time fell by more than `drop` m, three standard errors of the
 //! difference of two readings at that range (the sonar's stated noise; none for exact sensors)
-//! and the robot's own displacement (on request, `heard_before`, off by default: and the echo
-//! does not lie on an obstacle the echo map has held since that many seconds before the window,
-//! [`EchoMap::heard_before`]). "Still" is loose: the controller keeps turning while the guard
+//! and the robot's own displacement, and the echo does not lie on an obstacle the echo map has
+//! held since `heard_before` s before the window ([`EchoMap::heard_before`]). "Still" is loose: the controller keeps turning while the guard
 //! holds the robot, and movers hit it so (0.005 rad and 2 mm gained nothing on the crossing
 //! suite, 0.05 rad 4 worlds, 0.3 rad 7 more). A cone turning over a still obstacle fires it in
 //! static worlds too, mostly at walls the sonars had heard there long before: `heard_before`
-//! leaves those out (a mover's echo lies where nothing echoed seconds ago). The way check keeps
-//! every arc off every obstacle, but false arcs lengthen paths (docs/robust.md, "Walls heard long
-//! ago"). Readings whose noise allowance exceeds `max_noise` m
+//! leaves those out (a mover's echo lies where nothing echoed seconds ago). The way check kept
+//! every arc off every obstacle, but false arcs lengthened paths (docs/robust.md, "Walls heard
+//! long ago"). Readings whose noise allowance exceeds `max_noise` m
 //! are not looked at: the typical profile's is at least 8.5 cm, more than any graze falls in
 //! 0.5 s, so with it the strategy is inert (it fired on noise, and an arc on a noisy map touched
 //! a maze wall).
@@ -81,11 +80,10 @@ pub struct GrazeConfig {
     /// Obstacles of the echo map this near the disc ahead must not come nearer, m.
     pub margin: f64,
     /// An echo that lies on an obstacle the echo map had heard this many seconds before the
-    /// window began is a still obstacle, not a graze ([`EchoMap::heard_before`]); `None` (the
-    /// default): every echo counts. `Some(5.0)` (`worlds/controllers/robust-heard-walls.ron`)
-    /// shortens the static suites' paths; not the default because the ways it forks lead
-    /// `approach` into a false retreat in `complex_static.ron` (docs/robust.md). A finite number
-    /// of seconds, at least 0.
+    /// window began is a still obstacle, not a graze ([`EchoMap::heard_before`]): a cone turning
+    /// on the spot over a wall heard long ago starts no arc (5 s, the default; shorter windows
+    /// lost crossing worlds, docs/robust.md). `None`: every echo counts
+    /// (`worlds/controllers/robust-graze-every-echo.ron`). A finite number of seconds, at least 0.
     #[serde(deserialize_with = "seconds_ago")]
     pub heard_before: Option<f64>,
 }
@@ -111,7 +109,7 @@ impl Default for GrazeConfig {
             look: 0.5,
             tolerance: 0.01,
             margin: 0.05,
-            heard_before: None,
+            heard_before: Some(5.0),
         }
     }
 }
