@@ -309,14 +309,14 @@ impl EchoMap {
     /// Whether an echo of sensor `i` at `range` m, taken at `pose`, lies where the sonars saw
     /// free space at or after `since` (s) at every point of its arc and a cell beyond (the cone's
     /// whole width, 5 rays) and, while the robot turns (as its `wheels` say) faster than it
-    /// drives, a cell outside the cone's edge it turns towards: something moved in. A still obstacle's echo cannot:
-    /// wherever along the arc it lies, its surface and the space behind it were never seen
-    /// free (a cone that saw through them would have read the obstacle instead). All three are
-    /// asked because cells are coarse: a cell straddling a wall met obliquely can be carved
-    /// from in front, a cell beyond a wall's end or a cylinder's flank is free space, and a
-    /// wall met at a grazing angle by a turning cone's leading edge runs nearly parallel to the
-    /// ray beyond the echo, its inside only beside it. `unseen_behind`: a
-    /// point behind the robot's flanks (robot-frame bearing beyond ±90°) of which the map has
+    /// drives, a cell outside the cone's edge it turns towards: something moved in. A still
+    /// obstacle's echo cannot: wherever along the arc it lies, its surface and the space behind
+    /// it were never seen free (a cone that saw through them would have read the obstacle
+    /// instead). All three are asked because cells are coarse: a cell straddling a wall met
+    /// obliquely can be carved from in front, a cell beyond a wall's end or a cylinder's flank
+    /// is free space, and a wall met at a grazing angle by a turning cone's leading edge runs
+    /// nearly parallel to the ray beyond the echo, its inside only beside it. `unseen_behind`:
+    /// a point behind the robot's flanks (robot-frame bearing beyond ±90°) of which the map has
     /// no evidence counts as free too: no cone looks there while the robot drives forward, so
     /// a mover from behind is first heard there, where a still obstacle comes into a cone only
     /// if the robot backs or turns. Ask before this sweep is taken into the map (the sweep's
@@ -862,12 +862,15 @@ mod tests {
                     d >= MAX_RANGE || !m.moved_in(pose, i, d, now - 3.0, true, wheels),
                     "period {k}, sonar {i} at {d}"
                 );
-                // The arc alone lies in cells seen free: the leading edge's cell refuses it, and
-                // a standing robot's wheel jitter asks no such cell.
+                // The arc alone lies in cells seen free: the leading edge's cell refuses it. A
+                // standing robot's wheel jitter asks no such cell, nor the same turn while
+                // driving at 0.1 m/s (the edge then sweeps along walls the drive's way).
                 let standing = m.moved_in(pose, i, d, now - 3.0, true, Odometry::default());
                 arc_alone_moved_in |= d < MAX_RANGE && standing;
                 let jitter = Odometry { left: 1e-6, right: -1e-6 };
                 assert_eq!(m.moved_in(pose, i, d, now - 3.0, true, jitter), standing);
+                let driving = Odometry { left: 0.1027, right: 0.0973 };
+                assert_eq!(m.moved_in(pose, i, d, now - 3.0, true, driving), standing);
             }
             if k >= 40 {
                 fooled |= approach.update(&s, 0.0, -0.03, 0.1, now);
