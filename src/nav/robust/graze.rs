@@ -10,9 +10,10 @@
 //! `near` m at both ends of that time fell by more than `drop` m, three standard errors of the
 //! difference of two readings at that range (the sonar's stated noise; none for exact sensors)
 //! and the robot's own displacement, and the echo does not lie on an obstacle the echo map has
-//! held since `heard_before` s before the window ([`EchoMap::heard_before`]). "Still" is loose: the controller keeps turning while the guard
-//! holds the robot, and movers hit it so (0.005 rad and 2 mm gained nothing on the crossing
-//! suite, 0.05 rad 4 worlds, 0.3 rad 7 more). A cone turning over a still obstacle fires it in
+//! held since `heard_before` s before the window ([`EchoMap::heard_before`]). "Still" is
+//! loose: the controller keeps turning while the guard holds the robot, and movers hit it so
+//! (0.005 rad and 2 mm gained nothing on the crossing suite, 0.05 rad 4 worlds, 0.3 rad 7
+//! more). A cone turning over a still obstacle fires it in
 //! static worlds too, mostly at walls the sonars had heard there long before: `heard_before`
 //! leaves those out (a mover's echo lies where nothing echoed seconds ago). The way check kept
 //! every arc off every obstacle, but false arcs lengthened paths (docs/robust.md, "Walls heard
